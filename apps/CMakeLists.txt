@@ -1,0 +1,16 @@
+# Command-line programs. The CLI is a library so that tests can drive it in-process.
+add_library(hexflow_cli STATIC
+  hexflow/cli.cpp
+  hexflow/cmd_info.cpp
+  hexflow/cmd_convert.cpp
+  hexflow/cmd_tetrahedralize.cpp
+  hexflow/cmd_gen.cpp
+)
+target_include_directories(hexflow_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hexflow_cli PUBLIC hexflow::graph hexflow::datasets hexflow::engine CLI11::CLI11 fmt::fmt)
+target_compile_definitions(hexflow_cli PRIVATE HEXFLOW_VERSION="${PROJECT_VERSION}")
+hexflow_set_warnings(hexflow_cli)
+
+add_executable(hexflow hexflow/main.cpp)
+target_link_libraries(hexflow PRIVATE hexflow_cli)
+hexflow_set_warnings(hexflow)

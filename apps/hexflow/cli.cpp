@@ -1,0 +1,78 @@
+#include "cli.h"
+
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+
+#include <map>
+#include <memory>
+
+#include "commands.h"
+#include "hexflow/engine/errors.h"
+
+namespace hexflow::apps {
+
+void add_threads_option(CLI::App& cmd, CommonOptions& common) {
+  cmd.add_option("--threads", common.threads, "Worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 4096));
+}
+
+int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"hexflow: hexahedral-dominant meshing of solids (Sokolov, Ray, Untereiner, Levy 2016)", "hexflow"};
+  app.set_version_flag("--version", std::string("hexflow ") + HEXFLOW_VERSION);
+  app.require_subcommand(1);
+  CommonOptions common;
+  add_threads_option(app, common);
+  const Streams io{out, err};
+  std::map<const CLI::App*, Action> actions;
+  auto reg = [&](Action (*add)(CLI::App&, CommonOptions&, Streams)) {
+    const std::size_t before = app.get_subcommands({}).size();
+    Action a = add(app, common, io);
+    actions[app.get_subcommands({}).at(before)] = std::move(a);
+  };
+  reg(add_info_command);
+  reg(add_convert_command);
+  reg(add_tetrahedralize_command);
+  reg(add_gen_command);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    out << app.help();  // delegates to the selected subcommand
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    out << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::CallForVersion&) {
+    out << app.version() << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    err << "hexflow: error: " << e.what() << " (see 'hexflow --help')\n";
+    return 2;
+  }
+
+  try {
+    std::unique_ptr<oneapi::tbb::global_control> limit;
+    if (common.threads > 0)
+      limit = std::make_unique<oneapi::tbb::global_control>(oneapi::tbb::global_control::max_allowed_parallelism,
+                                                            static_cast<std::size_t>(common.threads));
+    for (const CLI::App* sub : app.get_subcommands()) return actions.at(sub)();
+    return 2;
+  } catch (const UsageError& e) {
+    err << "hexflow: error: " << e.what() << "\n";
+    return 2;
+  } catch (const InternalError& e) {
+    err << "hexflow: " << e.what() << "\n";
+    return 3;
+  } catch (const Error& e) {
+    err << "hexflow: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    err << "hexflow: error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    err << "hexflow: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+}  // namespace hexflow::apps

@@ -1,0 +1,51 @@
+// hexflow tetrahedralize SURFACE -o OUT: the paper's "tet input" stage on its own.
+#include <fmt/format.h>
+
+#include "commands.h"
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/io/atomic_file.h"
+#include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/graph/tet_input.h"
+
+namespace hexflow::apps {
+
+namespace {
+struct TetrahedralizeArgs {
+  std::string in, out;
+  double size = 0;
+  bool force = false;
+};
+
+int tetrahedralize(const TetrahedralizeArgs& a, Streams io) {
+  const std::filesystem::path in(a.in), out(a.out);
+  if (!io::is_surface_format(io::format_from_path(in)))
+    throw UsageError(in.string() + ": expected a closed surface (.obj .off .stl)");
+  if (io::is_surface_format(io::format_from_path(out)))
+    throw UsageError(out.string() + ": the output must be a volume mesh (.mesh .msh .vtu .node)");
+  io::check_writable(out, a.force);  // before the heavy work
+  graph::TetInputOptions opt;
+  opt.surface_target_edge = a.size;
+  const graph::TetInput t = graph::load_tet_input(in, opt);
+  io::write_volume(out, to_hexdom(t.mesh), io::WriteOptions{a.force});
+  io.out << fmt::format("wrote {}: {} vertices, {} tetrahedra from {} triangles (target edge {:.6g}, {} Steiner points, "
+                        "{:.3f} s)\n",
+                        out.string(), t.mesh.points.size(), t.mesh.tets.size(), t.surface_triangles, t.target_edge,
+                        t.steiner_points, t.seconds);
+  return 0;
+}
+}  // namespace
+
+Action add_tetrahedralize_command(CLI::App& app, CommonOptions& common, Streams io) {
+  auto* cmd = app.add_subcommand("tetrahedralize", "Tetrahedralize the solid bounded by a closed, manifold, "
+                                                   "outward-oriented surface with TetGen (quality bound 1.414)");
+  auto a = std::make_shared<TetrahedralizeArgs>();
+  cmd->add_option("SURFACE", a->in, "Closed surface (.obj .off .stl)")->required();
+  cmd->add_option("-o,--output", a->out, "Output tet mesh (.mesh .msh .vtu .node)")->required();
+  cmd->add_option("--size", a->size, "Target tet edge length (default: the surface's average edge length)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--force", a->force, "Overwrite the output if it exists");
+  add_threads_option(*cmd, common);
+  return [a, io]() { return tetrahedralize(*a, io); };
+}
+
+}  // namespace hexflow::apps

@@ -1,0 +1,31 @@
+/// detail: one registration function per subcommand (cmd_<name>.cpp), shared option helpers.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace hexflow::apps {
+
+/// What every subcommand can take.
+struct CommonOptions {
+  int threads = 0;  ///< 0 = all cores
+};
+
+struct Streams {
+  std::ostream& out;
+  std::ostream& err;
+};
+
+/// A subcommand's action, run after parsing; returns the exit code.
+using Action = std::function<int()>;
+
+void add_threads_option(CLI::App& cmd, CommonOptions& common);
+
+Action add_info_command(CLI::App& app, CommonOptions& common, Streams io);
+Action add_convert_command(CLI::App& app, CommonOptions& common, Streams io);
+Action add_tetrahedralize_command(CLI::App& app, CommonOptions& common, Streams io);
+Action add_gen_command(CLI::App& app, CommonOptions& common, Streams io);
+
+}  // namespace hexflow::apps

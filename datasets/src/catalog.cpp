@@ -1,0 +1,48 @@
+#include "hexflow/datasets/catalog.h"
+
+#include "hexflow/datasets/orthogonal_solid.h"
+#include "hexflow/engine/errors.h"
+
+namespace hexflow::datasets {
+
+const std::vector<ModelInfo>& catalog() {
+  static const std::vector<ModelInfo> models = {
+      {"box", "box 2 x 1 x 1: the ideal hex mesh is the lattice", 0.25},
+      {"lblock", "L-shaped block 2 x 2 x 1 (a 1 x 1 x 1 corner removed): a concave edge", 0.25},
+      {"holed_box", "box 3 x 3 x 1 with a 1 x 1 square through hole: genus 1", 0.25},
+  };
+  return models;
+}
+
+std::string_view default_model() { return "lblock"; }
+
+ModelSurface make_model(std::string_view name, double size) {
+  const ModelInfo* info = nullptr;
+  for (const auto& m : catalog())
+    if (m.name == name) info = &m;
+  if (!info) {
+    std::string names;
+    for (const auto& m : catalog()) names += (names.empty() ? "" : ", ") + m.name;
+    throw UsageError("unknown model '" + std::string(name) + "' (catalog: " + names + ")");
+  }
+  const double h = size > 0 ? size : info->default_size;
+  OrthogonalSolid solid;
+  ModelSurface out;
+  if (name == "box") {
+    solid = {{0, 2}, {0, 1}, {0, 1}, [](std::size_t, std::size_t, std::size_t) { return true; }};
+    out.exact_volume = 2;
+    out.exact_area = 10;
+  } else if (name == "lblock") {
+    solid = {{0, 1, 2}, {0, 1, 2}, {0, 1}, [](std::size_t i, std::size_t j, std::size_t) { return !(i == 1 && j == 1); }};
+    out.exact_volume = 3;
+    out.exact_area = 2 * 3 + 8;  // top and bottom L (3 each) + perimeter 8 x height 1
+  } else {  // holed_box
+    solid = {{0, 1, 2, 3}, {0, 1, 2, 3}, {0, 1}, [](std::size_t i, std::size_t j, std::size_t) { return !(i == 1 && j == 1); }};
+    out.exact_volume = 8;
+    out.exact_area = 2 * 8 + 12 + 4;  // top/bottom, outer walls, hole walls
+  }
+  out.surface = orthogonal_solid_surface(solid, h);
+  return out;
+}
+
+}  // namespace hexflow::datasets

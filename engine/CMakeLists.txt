@@ -1,0 +1,25 @@
+# hexflow_engine: mesh data, file formats, geometry, numerics types. Depends on TBB and Eigen only.
+add_library(hexflow_engine
+  src/index.cpp
+  src/errors.cpp
+  src/geometry.cpp
+  src/tet_mesh.cpp
+  src/tet_adjacency.cpp
+  src/surface_mesh.cpp
+  src/cell_tables.cpp
+  src/hexdom_mesh.cpp
+  src/io/atomic_file.cpp
+  src/io/format.cpp
+  src/io/medit.cpp
+  src/io/tetgen_files.cpp
+  src/io/gmsh.cpp
+  src/io/vtu.cpp
+  src/io/obj.cpp
+  src/io/off.cpp
+  src/io/stl.cpp
+)
+add_library(hexflow::engine ALIAS hexflow_engine)
+target_include_directories(hexflow_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hexflow_engine PUBLIC TBB::tbb Eigen3::Eigen PRIVATE fmt::fmt)
+hexflow_set_warnings(hexflow_engine)

@@ -1,0 +1,41 @@
+/// Geometric primitives used everywhere: one place for each (volume, orientation, boxes, lengths).
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <limits>
+#include <array>
+#include <span>
+
+#include "hexflow/engine/index.h"
+
+namespace hexflow {
+
+using Vec3 = Eigen::Vector3d;
+using Tet = std::array<index_t, 4>;
+using Tri = std::array<index_t, 3>;
+
+/// Signed volume of (a,b,c,d): det(b-a, c-a, d-a) / 6, positive for a positively oriented tet.
+double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Sign of det(b-a, c-a, d-a): +1, -1, or 0 when |det| is within the floating-point error bound
+/// of its terms (a filtered test: 0 means "not distinguishable from flat in double precision").
+int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Area vector (b-a) x (c-a) / 2: its direction is the right-hand normal of (a,b,c).
+Vec3 triangle_area_vector(const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// Axis-aligned bounding box; empty() until a point is added.
+struct BoundingBox {
+  Vec3 min = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 max = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  bool empty() const { return !(min.x() <= max.x()); }
+  void extend(const Vec3& p) { min = min.cwiseMin(p); max = max.cwiseMax(p); }
+  void extend(const BoundingBox& b) { min = min.cwiseMin(b.min); max = max.cwiseMax(b.max); }
+  Vec3 extent() const { return empty() ? Vec3::Zero() : Vec3(max - min); }
+  double diagonal() const { return extent().norm(); }
+};
+
+/// Bounding box of a point array (parallel, deterministic).
+BoundingBox bounding_box(std::span<const Vec3> points);
+
+}  // namespace hexflow

@@ -1,0 +1,46 @@
+#include "hexflow/engine/geometry.h"
+
+#include <oneapi/tbb/parallel_reduce.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hexflow/engine/parallel.h"
+
+namespace hexflow {
+
+double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return (b - a).dot((c - a).cross(d - a)) / 6.0;
+}
+
+int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 u = b - a, v = c - a, w = d - a;
+  const double det = u.dot(v.cross(w));
+  // Static error bound of the 3x3 determinant in double precision (after the subtractions,
+  // which are exact to within one ulp of each difference): 8 eps * permanent is conservative.
+  const double permanent = (std::abs(u.x()) * (std::abs(v.y() * w.z()) + std::abs(v.z() * w.y())) +
+                            std::abs(u.y()) * (std::abs(v.x() * w.z()) + std::abs(v.z() * w.x())) +
+                            std::abs(u.z()) * (std::abs(v.x() * w.y()) + std::abs(v.y() * w.x())));
+  const double bound = 8.0 * std::numeric_limits<double>::epsilon() * permanent;
+  if (det > bound) return 1;
+  if (det < -bound) return -1;
+  return 0;
+}
+
+Vec3 triangle_area_vector(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a); }
+
+BoundingBox bounding_box(std::span<const Vec3> points) {
+  // min/max are exact and order-independent, so a plain parallel_reduce is deterministic.
+  return oneapi::tbb::parallel_reduce(
+      oneapi::tbb::blocked_range<std::size_t>(0, points.size(), kGrainCheap), BoundingBox{},
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r, BoundingBox box) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) box.extend(points[i]);
+        return box;
+      },
+      [](BoundingBox a, const BoundingBox& b) {
+        a.extend(b);
+        return a;
+      });
+}
+
+}  // namespace hexflow

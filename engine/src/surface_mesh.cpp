@@ -1,0 +1,176 @@
+#include "hexflow/engine/surface_mesh.h"
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "detail/edge_keys.h"
+#include "detail/union_find.h"
+#include "hexflow/engine/cell_tables.h"
+#include "hexflow/engine/parallel.h"
+
+namespace hexflow {
+
+using Range = oneapi::tbb::blocked_range<std::size_t>;
+
+BoundarySurface extract_boundary(const TetMesh& mesh, const TetAdjacency& adjacency) {
+  BoundarySurface out;
+  std::vector<VertId> local(mesh.points.size(), kInvalid);
+  const std::size_t nf = adjacency.opposite.size();
+  out.surface.tris.reserve(adjacency.num_border_facets);
+  // One linear pass in facet order: deterministic numbering of triangles and vertices.
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (adjacency.opposite[f] != kBorder) continue;
+    const Tet& t = mesh.tets[tet_of(static_cast<FacetId>(f))];
+    const auto& fv = kTetFacetVerts[local_of(static_cast<FacetId>(f))];
+    Tri tri;
+    for (int k = 0; k < 3; ++k) {
+      const VertId v = t[fv[k]];
+      if (local[v] == kInvalid) {
+        local[v] = static_cast<VertId>(out.volume_vertex.size());
+        out.volume_vertex.push_back(v);
+      }
+      tri[k] = local[v];
+    }
+    out.surface.tris.push_back(tri);
+  }
+  out.surface.points.resize(out.volume_vertex.size());
+  oneapi::tbb::parallel_for(Range(0, out.volume_vertex.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) out.surface.points[i] = mesh.points[out.volume_vertex[i]];
+  });
+  return out;
+}
+
+namespace {
+
+// A directed half-edge of triangle `tri`, keyed by its undirected edge.
+struct HalfEdge {
+  std::uint64_t key;
+  index_t tri;
+  bool forward;  // true if it runs from the smaller to the larger vertex id
+  bool operator<(const HalfEdge& o) const { return key < o.key || (key == o.key && tri < o.tri); }
+};
+
+std::vector<HalfEdge> sorted_half_edges(const TriSurface& s) {
+  std::vector<HalfEdge> he(3 * s.tris.size());
+  oneapi::tbb::parallel_for(Range(0, s.tris.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const index_t a = s.tris[t][k], b = s.tris[t][(k + 1) % 3];
+        he[3 * t + k] = {detail::edge_key(a, b), static_cast<index_t>(t), a < b};
+      }
+  });
+  oneapi::tbb::parallel_sort(he.begin(), he.end());
+  return he;
+}
+
+bool is_degenerate(const TriSurface& s, const Tri& t) {
+  if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
+  const Vec3 &a = s.points[t[0]], &b = s.points[t[1]], &c = s.points[t[2]];
+  const double cross = (b - a).cross(c - a).norm();
+  return cross <= 8 * std::numeric_limits<double>::epsilon() * (b - a).norm() * (c - a).norm();
+}
+
+// Number of vertices whose incident triangles do not form a single edge-connected fan.
+std::size_t count_nonmanifold_vertices(const TriSurface& s) {
+  const std::size_t nv = s.points.size();
+  std::vector<index_t> start(nv + 1, 0);
+  for (const Tri& t : s.tris)
+    for (index_t v : t) ++start[v + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<index_t> corner(start.back());
+  std::vector<index_t> cursor(start.begin(), start.end() - 1);
+  for (std::size_t t = 0; t < s.tris.size(); ++t)
+    for (index_t v : s.tris[t]) corner[cursor[v]++] = static_cast<index_t>(t);
+
+  return deterministic_sum(nv, std::size_t{0}, [&](std::size_t v) -> std::size_t {
+    const index_t b = start[v], e = start[v + 1];
+    if (e - b <= 1) return 0;
+    // Corners around v are linked when their triangles share an edge (v, w).
+    std::vector<std::pair<index_t, index_t>> other;  // (w, local corner)
+    for (index_t i = b; i < e; ++i)
+      for (index_t w : s.tris[corner[i]])
+        if (w != v) other.emplace_back(w, i - b);
+    std::sort(other.begin(), other.end());
+    detail::UnionFind uf(e - b);
+    for (std::size_t k = 1; k < other.size(); ++k)
+      if (other[k].first == other[k - 1].first) uf.unite(other[k].second, other[k - 1].second);
+    return uf.num_sets() > 1;
+  });
+}
+
+}  // namespace
+
+SurfaceCheck check_surface(const TriSurface& s) {
+  SurfaceCheck c;
+  const auto he = sorted_half_edges(s);
+  detail::UnionFind components(s.tris.size());
+  for (std::size_t i = 0; i < he.size();) {
+    std::size_t j = i + 1;
+    while (j < he.size() && he[j].key == he[i].key) ++j;
+    ++c.num_edges;
+    const std::size_t run = j - i;
+    if (run == 1) ++c.border_edges;
+    else if (run > 2) ++c.nonmanifold_edges;
+    else if (he[i].forward == he[i + 1].forward) ++c.misoriented_edges;
+    for (std::size_t k = i + 1; k < j; ++k) components.unite(he[i].tri, he[k].tri);
+    i = j;
+  }
+  c.components = components.num_sets();
+  c.nonmanifold_vertices = count_nonmanifold_vertices(s);
+
+  c.degenerate_triangles = deterministic_sum(s.tris.size(), std::size_t{0},
+                                             [&](std::size_t t) -> std::size_t { return is_degenerate(s, s.tris[t]); });
+  std::vector<std::array<index_t, 3>> sorted(s.tris.begin(), s.tris.end());
+  for (auto& t : sorted) std::sort(t.begin(), t.end());
+  oneapi::tbb::parallel_sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 1; i < sorted.size(); ++i) c.duplicate_triangles += sorted[i] == sorted[i - 1];
+
+  std::vector<std::uint8_t> used(s.points.size(), 0);
+  for (const Tri& t : s.tris)
+    for (index_t v : t) used[v] = 1;
+  c.unreferenced_vertices = static_cast<std::size_t>(std::count(used.begin(), used.end(), std::uint8_t{0}));
+
+  c.signed_volume = enclosed_volume(s);
+  c.area = deterministic_sum(s.tris.size(), 0.0, [&](std::size_t t) {
+    const Tri& f = s.tris[t];
+    return triangle_area_vector(s.points[f[0]], s.points[f[1]], s.points[f[2]]).norm();
+  });
+  return c;
+}
+
+std::string SurfaceCheck::first_problem() const {
+  auto n = [](std::size_t k, const char* what) { return std::to_string(k) + " " + what; };
+  if (border_edges) return n(border_edges, "border edges (the surface is open)");
+  if (nonmanifold_edges) return n(nonmanifold_edges, "non-manifold edges (shared by 3 or more triangles)");
+  if (nonmanifold_vertices) return n(nonmanifold_vertices, "non-manifold vertices (pinched)");
+  if (misoriented_edges) return n(misoriented_edges, "edges where neighbouring triangles disagree on orientation");
+  if (degenerate_triangles) return n(degenerate_triangles, "degenerate (zero-area) triangles");
+  if (duplicate_triangles) return n(duplicate_triangles, "duplicate triangles");
+  return {};
+}
+
+void flip_orientation(TriSurface& surface) {
+  for (Tri& t : surface.tris) std::swap(t[1], t[2]);
+}
+
+double average_edge_length(const TriSurface& surface) {
+  std::vector<std::uint64_t> keys(3 * surface.tris.size());
+  for (std::size_t t = 0; t < surface.tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) keys[3 * t + k] = detail::edge_key(surface.tris[t][k], surface.tris[t][(k + 1) % 3]);
+  oneapi::tbb::parallel_sort(keys.begin(), keys.end());
+  return detail::mean_unique_edge_length(keys, surface.points);
+}
+
+double enclosed_volume(const TriSurface& s) {
+  return deterministic_sum(s.tris.size(), 0.0, [&](std::size_t t) {
+    const Tri& f = s.tris[t];
+    return s.points[f[0]].dot(s.points[f[1]].cross(s.points[f[2]])) / 6.0;
+  });
+}
+
+}  // namespace hexflow

@@ -1,0 +1,8 @@
+# hexflow_graph: wires the kernels into the pipeline, owns timing and reporting.
+add_library(hexflow_graph
+  src/tet_input.cpp
+)
+add_library(hexflow::graph ALIAS hexflow_graph)
+target_include_directories(hexflow_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hexflow_graph PUBLIC hexflow::kernels hexflow::engine PRIVATE nlohmann_json::nlohmann_json)
+hexflow_set_warnings(hexflow_graph)

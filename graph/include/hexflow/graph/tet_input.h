@@ -1,0 +1,33 @@
+/// The pipeline's first stage: turn the user's input file into a valid tet mesh T.
+#pragma once
+#include <filesystem>
+#include <string>
+
+#include "hexflow/engine/tet_mesh.h"
+
+namespace hexflow::graph {
+
+struct TetInputOptions {
+  double surface_target_edge = 0;  ///< for surface inputs: TetGen target edge (0 = surface average)
+};
+
+struct TetInput {
+  TetMesh mesh;                  ///< positively oriented, no degenerate tets, manifold facets
+  bool from_surface = false;     ///< the input was a surface, tetrahedralized here
+  std::size_t surface_triangles = 0;
+  double target_edge = 0;        ///< TetGen's target edge (surface inputs)
+  std::size_t steiner_points = 0;
+  std::size_t flipped_tets = 0;  ///< tets of a uniformly negative mesh that were reoriented
+  double seconds = 0;            ///< wall time of reading + tetrahedralizing
+};
+
+/// Reads `path` (tet mesh or closed surface, by extension) and returns a valid tet mesh.
+/// Throws InputError naming the file for unreadable files, empty meshes, degenerate tets, mixed
+/// orientations or non-manifold facets; GeometryError for surfaces that bound no solid.
+TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions& options);
+
+/// Checks a tet mesh read from `file` (same rules as load_tet_input) and reorients a mesh whose
+/// tets are all negative; returns the number of tets flipped.
+std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file);
+
+}  // namespace hexflow::graph

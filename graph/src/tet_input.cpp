@@ -1,0 +1,61 @@
+#include "hexflow/graph/tet_input.h"
+
+#include <chrono>
+
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/engine/tet_adjacency.h"
+#include "hexflow/kernels/tetgen/tetrahedralize.h"
+
+namespace hexflow::graph {
+
+std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
+  if (mesh.tets.empty()) throw InputError(file, {}, "the mesh has no tetrahedra");
+  const TetOrientation o = classify_tets(mesh);
+  if (o.degenerate)
+    throw InputError(file, FileLocation::item("tetrahedron", o.first_degenerate),
+                     "degenerate (flat or repeated-vertex) tetrahedron; " + std::to_string(o.degenerate) +
+                         " in all");
+  std::size_t flipped = 0;
+  if (o.inverted == mesh.tets.size()) {
+    // A whole mesh with the opposite convention is a convention, not an error.
+    flipped = orient_tets_positive(mesh);
+  } else if (o.inverted) {
+    throw InputError(file, FileLocation::item("tetrahedron", o.first_inverted),
+                     "inverted tetrahedron among positive ones; " + std::to_string(o.inverted) + " in all");
+  }
+  const TetAdjacency adj = build_tet_adjacency(mesh);
+  if (adj.num_nonmanifold_facets)
+    throw InputError(file, {}, std::to_string(adj.num_nonmanifold_facets) +
+                                   " tet facets are shared by three or more tetrahedra (overlapping or duplicate tets)");
+  return flipped;
+}
+
+TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TetInput in;
+  const io::MeshFormat format = io::format_from_path(path);
+  if (io::is_surface_format(format)) {
+    const TriSurface surface = io::read_surface(path);
+    kernels::TetrahedralizeParams params;
+    params.target_edge = options.surface_target_edge;
+    kernels::TetrahedralizeResult r;
+    try {
+      r = kernels::tetrahedralize_surface(surface, params);
+    } catch (const GeometryError& e) {
+      throw GeometryError(path.string() + ": " + e.what());
+    }
+    in.mesh = std::move(r.mesh);
+    in.from_surface = true;
+    in.surface_triangles = surface.tris.size();
+    in.target_edge = r.target_edge;
+    in.steiner_points = r.steiner_points;
+  } else {
+    in.mesh = to_tet_mesh(io::read_volume(path).mesh);
+  }
+  in.flipped_tets = validate_tet_mesh(in.mesh, path.string());
+  in.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return in;
+}
+
+}  // namespace hexflow::graph

@@ -1,0 +1,10 @@
+# hexflow_kernels: the stage algorithms. Depends on hexflow_engine; TetGen is private to the adapter.
+add_library(hexflow_kernels
+  src/tetgen/tetgen_adapter.cpp
+  src/tetgen/tetrahedralize.cpp
+)
+add_library(hexflow::kernels ALIAS hexflow_kernels)
+target_include_directories(hexflow_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hexflow_kernels PUBLIC hexflow::engine PRIVATE TetGen::TetGen)
+hexflow_set_warnings(hexflow_kernels)

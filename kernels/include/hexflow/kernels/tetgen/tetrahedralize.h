@@ -1,0 +1,34 @@
+/// Tetrahedralization of a closed surface with TetGen (the paper's "tet input" stage).
+#pragma once
+#include <cstddef>
+#include <string>
+
+#include "hexflow/engine/surface_mesh.h"
+#include "hexflow/engine/tet_mesh.h"
+
+namespace hexflow::kernels {
+
+struct TetrahedralizeParams {
+  /// Target tet edge length; <= 0 means the surface's average edge length.
+  double target_edge = 0;
+  /// TetGen's radius-edge ratio bound (the -q switch); <= 0 disables quality refinement.
+  double radius_edge_ratio = 1.414;
+  /// Allow Steiner points on the surface (needed when target_edge is much finer than the
+  /// surface); the points stay on the input triangles, so the enclosed volume is unchanged.
+  bool split_boundary = true;
+};
+
+struct TetrahedralizeResult {
+  TetMesh mesh;                      ///< positively oriented tets
+  double target_edge = 0;            ///< the edge length actually asked for
+  std::size_t input_vertices = 0;
+  std::size_t steiner_points = 0;    ///< vertices TetGen added
+  std::string switches;              ///< the TetGen switch string used
+};
+
+/// Tetrahedralizes the solid bounded by `surface`. Throws GeometryError if the surface is not a
+/// closed, manifold, consistently oriented, positive-volume boundary (SurfaceCheck), or if
+/// TetGen rejects it (self-intersections, features too small); InternalError if TetGen fails.
+TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const TetrahedralizeParams& params);
+
+}  // namespace hexflow::kernels

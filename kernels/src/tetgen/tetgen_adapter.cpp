@@ -1,0 +1,81 @@
+#include "tetgen_adapter.h"
+
+#include <mutex>
+#include <string>
+
+#include "hexflow/engine/errors.h"
+
+#ifndef TETLIBRARY
+#define TETLIBRARY
+#endif
+#include <tetgen.h>
+
+namespace hexflow::kernels::detail {
+
+namespace {
+std::mutex& tetgen_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+// TetGen's terminatetetgen() codes (tetgen.h).
+[[noreturn]] void rethrow_tetgen(int code) {
+  switch (code) {
+    case 1: throw GeometryError("TetGen ran out of memory");
+    case 3: throw GeometryError("the surface intersects itself (TetGen found a self-intersection)");
+    case 4: throw GeometryError("the surface has a feature too small for TetGen's tolerance");
+    case 5: throw GeometryError("the surface has two very close but distinct facets (TetGen)");
+    case 10: throw GeometryError("TetGen found an input error (duplicate or degenerate facets)");
+    default: throw InternalError("TetGen failed with code " + std::to_string(code), std::source_location::current());
+  }
+}
+}  // namespace
+
+TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches) {
+  tetgenio in, out;
+  in.firstnumber = 0;
+  in.numberofpoints = static_cast<int>(points.size());
+  // tetgenio's destructor delete[]s these arrays, so they are allocated with new[].
+  in.pointlist = new REAL[3 * points.size()];
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int d = 0; d < 3; ++d) in.pointlist[3 * i + d] = points[i][d];
+  in.numberoffacets = static_cast<int>(triangles.size());
+  in.facetlist = new tetgenio::facet[triangles.size()];
+  in.facetmarkerlist = nullptr;
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    tetgenio::facet& facet = in.facetlist[f];
+    facet.numberofpolygons = 1;
+    facet.polygonlist = new tetgenio::polygon[1];
+    facet.numberofholes = 0;
+    facet.holelist = nullptr;
+    tetgenio::polygon& poly = facet.polygonlist[0];
+    poly.numberofvertices = 3;
+    poly.vertexlist = new int[3];
+    for (int k = 0; k < 3; ++k) poly.vertexlist[k] = static_cast<int>(triangles[f][k]);
+  }
+
+  std::string sw = switches;
+  {
+    std::lock_guard<std::mutex> lock(tetgen_mutex());
+    try {
+      tetrahedralize(sw.data(), &in, &out);
+    } catch (int code) {
+      rethrow_tetgen(code);
+    }
+  }
+
+  TetgenRun run;
+  if (out.numberofcorners != 4 && out.numberoftetrahedra > 0)
+    throw InternalError("TetGen returned non-linear tets", std::source_location::current());
+  run.points_out.resize(static_cast<std::size_t>(out.numberofpoints));
+  for (int i = 0; i < out.numberofpoints; ++i)
+    run.points_out[i] = Vec3(out.pointlist[3 * i], out.pointlist[3 * i + 1], out.pointlist[3 * i + 2]);
+  run.tets_out.resize(static_cast<std::size_t>(out.numberoftetrahedra));
+  const int base = out.firstnumber;
+  for (int t = 0; t < out.numberoftetrahedra; ++t)
+    for (int k = 0; k < 4; ++k)
+      run.tets_out[t][k] = static_cast<index_t>(out.tetrahedronlist[4 * t + k] - base);
+  return run;
+}
+
+}  // namespace hexflow::kernels::detail

@@ -1,0 +1,56 @@
+#include "hexflow/kernels/tetgen/tetrahedralize.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "hexflow/engine/errors.h"
+#include "tetgen_adapter.h"
+
+namespace hexflow::kernels {
+
+namespace {
+std::string number(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+}  // namespace
+
+TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const TetrahedralizeParams& params) {
+  if (surface.tris.empty()) throw GeometryError("the surface has no triangles");
+  const SurfaceCheck check = check_surface(surface);
+  if (!check.is_closed_solid_boundary())
+    throw GeometryError("the surface does not bound a solid: " + check.first_problem());
+  if (!(check.signed_volume > 0))
+    throw GeometryError("the surface encloses a non-positive volume (it is oriented inwards)");
+
+  TetrahedralizeResult result;
+  result.target_edge = params.target_edge > 0 ? params.target_edge : average_edge_length(surface);
+  if (!std::isfinite(result.target_edge) || result.target_edge <= 0)
+    throw GeometryError("cannot derive a positive target edge length from the surface");
+
+  // p: PLC input; q: radius-edge bound; a: volume bound of a regular tet of the target edge
+  // (h^3 / (6 sqrt 2)); Y: no Steiner points on the surface; Q: quiet.
+  std::string sw = "p";
+  if (params.radius_edge_ratio > 0) sw += "q" + number(params.radius_edge_ratio);
+  sw += "a" + number(std::pow(result.target_edge, 3) / (6.0 * std::sqrt(2.0)));
+  if (!params.split_boundary) sw += "Y";
+  sw += "Q";
+  result.switches = sw;
+
+  detail::TetgenRun run = detail::run_tetgen_plc(surface.points, surface.tris, sw);
+  result.input_vertices = surface.points.size();
+  result.steiner_points = run.points_out.size() > surface.points.size() ? run.points_out.size() - surface.points.size() : 0;
+  result.mesh.points = std::move(run.points_out);
+  result.mesh.tets = std::move(run.tets_out);
+  for (const Tet& t : result.mesh.tets)
+    for (index_t v : t)
+      if (v >= result.mesh.points.size()) throw InternalError("TetGen returned an out-of-range vertex", std::source_location::current());
+  orient_tets_positive(result.mesh);
+  const TetOrientation o = classify_tets(result.mesh);
+  if (o.degenerate) throw InternalError("TetGen returned " + std::to_string(o.degenerate) + " flat tets", std::source_location::current());
+  if (result.mesh.tets.empty()) throw GeometryError("TetGen produced no tetrahedra");
+  return result;
+}
+
+}  // namespace hexflow::kernels

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The main job: install what is missing, build (Release), and run hexflow end to end on the
+# embedded default model. Until the whole pipeline lands this runs its furthest stage: the
+# model is generated, tetrahedralized (the paper's "tet input") and described.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+"$root/scripts/install-deps.sh"
+"$root/scripts/build.sh" "$root/build" -DCMAKE_BUILD_TYPE=Release -DHEXFLOW_BUILD_TESTS=OFF -DHEXFLOW_BUILD_BENCH=OFF
+out="$root/build/default"
+mkdir -p "$out"
+hexflow="$root/build/bin/hexflow"
+"$hexflow" gen lblock -o "$out/model.off" --force
+"$hexflow" tetrahedralize "$out/model.off" -o "$out/model.mesh" --force
+"$hexflow" info "$out/model.mesh"

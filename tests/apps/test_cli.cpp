@@ -1,0 +1,168 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
+
+#include "hexflow/cli.h"
+#include "hexflow/datasets/catalog.h"
+#include "hexflow/datasets/structured_grid.h"
+#include "hexflow/engine/io/mesh_io.h"
+#include "support/temp_dir.h"
+
+namespace hexflow {
+namespace {
+
+struct Run {
+  int code;
+  std::string out, err;
+};
+
+Run run(std::vector<std::string> args) {
+  args.insert(args.begin(), "hexflow");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = apps::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+// A user-facing error is exactly one line.
+void expect_one_line_error(const Run& r, int code, const std::string& needle) {
+  EXPECT_EQ(r.code, code) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  test::TempDir dir;
+  std::string path(const std::string& name) const { return (dir / name).string(); }
+  std::string write_box_off(const std::string& name = "box.off") const {
+    io::write_off(dir / name, datasets::make_model("box", 0.5).surface, {});
+    return path(name);
+  }
+  std::string write_grid_mesh(const std::string& name = "grid.mesh") const {
+    io::write_medit(dir / name, to_hexdom(datasets::make_structured_grid(2, 2, 2)), {});
+    return path(name);
+  }
+};
+
+TEST_F(Cli, VersionAndHelp) {
+  Run v = run({"--version"});
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("hexflow 0."), std::string::npos);
+  Run h = run({"--help"});
+  EXPECT_EQ(h.code, 0);
+  for (const char* sub : {"info", "convert", "tetrahedralize", "gen", "--threads"})
+    EXPECT_NE(h.out.find(sub), std::string::npos) << sub;
+  Run hs = run({"tetrahedralize", "--help"});
+  EXPECT_EQ(hs.code, 0);
+  EXPECT_NE(hs.out.find("--size"), std::string::npos) << hs.out;
+  EXPECT_NE(hs.out.find("--force"), std::string::npos);
+}
+
+TEST_F(Cli, UnknownOptionSubcommandAndMissingArguments) {
+  expect_one_line_error(run({"info", "--bogus", "x.mesh"}), 2, "--bogus");
+  expect_one_line_error(run({"frobnicate"}), 2, "frobnicate");
+  expect_one_line_error(run({}), 2, "subcommand");
+  expect_one_line_error(run({"tetrahedralize", "in.off"}), 2, "--output");
+  expect_one_line_error(run({"info", write_grid_mesh(), "--threads", "0"}), 2, "--threads");
+  expect_one_line_error(run({"info", path("x.xyz")}), 2, "unknown mesh format");
+}
+
+TEST_F(Cli, MissingFileNamesTheFile) { expect_one_line_error(run({"info", path("absent.mesh")}), 1, "absent.mesh"); }
+
+TEST_F(Cli, InfoOnAVolumeMesh) {
+  Run r = run({"info", write_grid_mesh(), "--threads", "1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("tetrahedra:       48"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("vertices:         27"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("volume:           8\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("48 positive, 0 inverted, 0 degenerate"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("closed:         yes"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, InfoCountsInvertedAndDegenerateTets) {
+  TetMesh m = datasets::make_structured_grid(2, 2, 2);
+  std::swap(m.tets[5][0], m.tets[5][1]);
+  m.points.push_back((m.points[0] + m.points[1]) / 2);  // flat tet on the edge 0-1
+  m.tets.push_back({0, 1, static_cast<index_t>(m.points.size() - 1), 3});
+  io::write_medit(dir / "bad.mesh", to_hexdom(m), {});
+  Run r = run({"info", path("bad.mesh")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("47 positive, 1 inverted, 1 degenerate"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("first inverted:   tetrahedron 5"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, InfoOnASurface) {
+  Run r = run({"info", write_box_off()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("enclosed volume:  2\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("solid boundary:   yes"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, ConvertRoundTripsAndNeverOverwritesWithoutForce) {
+  const std::string grid = write_grid_mesh();
+  ASSERT_EQ(run({"convert", grid, path("g.msh")}).code, 0);
+  ASSERT_EQ(run({"convert", path("g.msh"), path("g.vtu")}).code, 0);
+  ASSERT_EQ(run({"convert", path("g.vtu"), path("g2.mesh")}).code, 0);
+  EXPECT_EQ(io::read_medit(grid).mesh.tets, io::read_medit(path("g2.mesh")).mesh.tets);
+  const std::string before = test::read_file(path("g.msh"));
+  expect_one_line_error(run({"convert", grid, path("g.msh")}), 1, "--force");
+  EXPECT_EQ(test::read_file(path("g.msh")), before);
+  EXPECT_EQ(run({"convert", grid, path("g.msh"), "--force"}).code, 0);
+  expect_one_line_error(run({"convert", grid, path("no/such/dir/g.msh")}), 1, "g.msh");
+}
+
+TEST_F(Cli, ConvertVolumeToSurfaceWritesTheBoundary) {
+  Run r = run({"convert", write_grid_mesh(), path("b.stl")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const TriSurface s = io::read_stl(path("b.stl"));
+  EXPECT_EQ(s.tris.size(), 4u * 12);
+  EXPECT_TRUE(check_surface(s).is_closed_solid_boundary());
+}
+
+TEST_F(Cli, TetrahedralizeABox) {
+  Run r = run({"tetrahedralize", write_box_off(), "-o", path("box.mesh"), "--size", "0.25"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::VolumeFile f = io::read_medit(path("box.mesh"));
+  TetMesh m = to_tet_mesh(f.mesh);
+  EXPECT_NEAR(total_volume(m), 2.0, 1e-12);
+  EXPECT_EQ(classify_tets(m).positive, m.tets.size());
+  expect_one_line_error(run({"tetrahedralize", path("box.off"), "-o", path("box.mesh")}), 1, "already exists");
+}
+
+TEST_F(Cli, TetrahedralizeRejectsOpenAndNonManifoldSurfaces) {
+  TriSurface open = datasets::make_model("box", 0.5).surface;
+  open.tris.pop_back();
+  io::write_off(dir / "open.off", open, {});
+  expect_one_line_error(run({"tetrahedralize", path("open.off"), "-o", path("o.mesh")}), 1, "open.off");
+  expect_one_line_error(run({"tetrahedralize", path("open.off"), "-o", path("o.mesh")}), 1, "open");
+  EXPECT_FALSE(std::filesystem::exists(path("o.mesh")));
+
+  TriSurface nm = datasets::make_model("box", 0.5).surface;
+  nm.tris.push_back(nm.tris[0]);
+  nm.tris.push_back({nm.tris[0][0], nm.tris[0][2], nm.tris[0][1]});
+  io::write_off(dir / "nm.off", nm, {});
+  expect_one_line_error(run({"tetrahedralize", path("nm.off"), "-o", path("nm.mesh")}), 1, "non-manifold");
+}
+
+TEST_F(Cli, TetrahedralizeRejectsEmptySurface) {
+  test::write_file(dir / "empty.off", "OFF\n0 0 0\n");
+  const Run r = run({"tetrahedralize", path("empty.off"), "-o", path("e.mesh")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("empty.off"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, GenListsAndWritesModels) {
+  Run l = run({"gen", "--list"});
+  EXPECT_EQ(l.code, 0);
+  EXPECT_NE(l.out.find("lblock"), std::string::npos);
+  Run g = run({"gen", "lblock", "-o", path("l.obj")});
+  ASSERT_EQ(g.code, 0) << g.err;
+  EXPECT_NEAR(enclosed_volume(io::read_obj(path("l.obj"))), 3.0, 1e-12);
+  expect_one_line_error(run({"gen", "teapot", "-o", path("t.obj")}), 2, "teapot");
+}
+
+}  // namespace
+}  // namespace hexflow

@@ -1,0 +1,10 @@
+hexflow_add_test(test_engine
+  test_geometry.cpp
+  test_tet_adjacency.cpp
+  test_boundary.cpp
+  test_cell_tables.cpp
+  test_io_roundtrip.cpp
+  test_io_errors.cpp
+  test_io_conventions.cpp
+)
+target_link_libraries(test_engine PRIVATE hexflow::datasets)

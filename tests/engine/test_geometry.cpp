@@ -1,0 +1,70 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hexflow/datasets/structured_grid.h"
+#include "hexflow/engine/geometry.h"
+#include "hexflow/engine/tet_mesh.h"
+
+namespace hexflow {
+namespace {
+
+TEST(Geometry, TetVolumeAndOrientationOfTheUnitTet) {
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0), d(0, 0, 1);
+  EXPECT_DOUBLE_EQ(tet_volume(a, b, c, d), 1.0 / 6.0);
+  EXPECT_DOUBLE_EQ(tet_volume(a, c, b, d), -1.0 / 6.0);
+  EXPECT_EQ(orient3d(a, b, c, d), 1);
+  EXPECT_EQ(orient3d(a, c, b, d), -1);
+}
+
+TEST(Geometry, Orient3dIsZeroOnExactlyCoplanarPointsFarFromTheOrigin) {
+  const Vec3 o(1e6, -3e6, 2e6);
+  const Vec3 a = o, b = o + Vec3(1, 0, 0), c = o + Vec3(0, 1, 0), d = o + Vec3(0.25, 0.75, 0);
+  EXPECT_EQ(orient3d(a, b, c, d), 0);
+  EXPECT_EQ(orient3d(a, b, c, d + Vec3(0, 0, 1e-3)), 1);
+}
+
+TEST(Geometry, BoundingBoxOfPoints) {
+  std::vector<Vec3> p = {{1, 2, 3}, {-1, 5, 0}, {0, 0, 7}};
+  const BoundingBox b = bounding_box(p);
+  EXPECT_EQ(b.min, Vec3(-1, 0, 0));
+  EXPECT_EQ(b.max, Vec3(1, 5, 7));
+  EXPECT_TRUE(bounding_box(std::vector<Vec3>{}).empty());
+}
+
+TEST(Geometry, UniqueEdgesAndAverageEdgeLengthOfOneKuhnCube) {
+  const TetMesh m = datasets::make_structured_grid(1, 1, 1, 2.0);
+  // 12 cube edges, 6 face diagonals, 1 body diagonal, each counted once.
+  EXPECT_EQ(count_unique_edges(m), 19u);
+  EXPECT_NEAR(average_edge_length(m), 2.0 * (12 + 6 * std::sqrt(2.0) + std::sqrt(3.0)) / 19, 1e-14);
+  EXPECT_DOUBLE_EQ(total_volume(m), 8.0);
+}
+
+TEST(Geometry, ClassifyAndReorientTets) {
+  TetMesh m = datasets::make_structured_grid(2, 2, 2);
+  std::swap(m.tets[3][0], m.tets[3][1]);
+  std::swap(m.tets[7][2], m.tets[7][3]);
+  m.tets[9][1] = m.tets[9][0];
+  TetOrientation o = classify_tets(m);
+  EXPECT_EQ(o.inverted, 2u);
+  EXPECT_EQ(o.first_inverted, 3u);
+  EXPECT_EQ(o.degenerate, 1u);
+  EXPECT_EQ(o.first_degenerate, 9u);
+  EXPECT_EQ(o.positive, m.tets.size() - 3);
+  EXPECT_EQ(orient_tets_positive(m), 2u);
+  EXPECT_EQ(classify_tets(m).inverted, 0u);
+}
+
+TEST(Geometry, StructuredGridCounts) {
+  for (auto split : {datasets::CubeSplit::Kuhn6, datasets::CubeSplit::Alternating5}) {
+    const TetMesh m = datasets::make_structured_grid(3, 4, 5, 0.5, Vec3(1, 2, 3), split);
+    EXPECT_EQ(m.points.size(), 4u * 5 * 6);
+    EXPECT_EQ(m.tets.size(), (split == datasets::CubeSplit::Kuhn6 ? 6u : 5u) * 60);
+    EXPECT_EQ(classify_tets(m).positive, m.tets.size());
+    EXPECT_NEAR(total_volume(m), 60 * 0.125, 1e-12);
+    EXPECT_EQ(count_unreferenced_vertices(m), 0u);
+  }
+}
+
+}  // namespace
+}  // namespace hexflow

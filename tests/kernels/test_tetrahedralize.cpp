@@ -1,0 +1,103 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hexflow/datasets/catalog.h"
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/engine/tet_adjacency.h"
+#include "hexflow/kernels/tetgen/tetrahedralize.h"
+#include "support/datasets_dir.h"
+
+namespace hexflow {
+namespace {
+
+void expect_valid_solid_mesh(const TriSurface& surface, const kernels::TetrahedralizeResult& r, double rel_tol,
+                             const std::string& what) {
+  const TetOrientation o = classify_tets(r.mesh);
+  EXPECT_EQ(o.positive, r.mesh.tets.size()) << what;
+  const TetAdjacency adj = build_tet_adjacency(r.mesh);
+  EXPECT_EQ(adj.num_nonmanifold_facets, 0u) << what;
+  const SurfaceCheck boundary = check_surface(extract_boundary(r.mesh, adj).surface);
+  EXPECT_TRUE(boundary.is_closed_solid_boundary()) << what << ": " << boundary.first_problem();
+  const double vs = enclosed_volume(surface), vt = total_volume(r.mesh);
+  EXPECT_NEAR(vt, vs, rel_tol * std::abs(vs)) << what;
+  EXPECT_NEAR(boundary.signed_volume, vs, rel_tol * std::abs(vs)) << what;
+}
+
+TEST(Tetrahedralize, CatalogPrimitivesKeepTheirExactVolume) {
+  for (const auto& info : datasets::catalog()) {
+    const auto model = datasets::make_model(info.name, 0);
+    const auto r = kernels::tetrahedralize_surface(model.surface, {});
+    expect_valid_solid_mesh(model.surface, r, 1e-12, info.name);
+    EXPECT_NEAR(total_volume(r.mesh), model.exact_volume, 1e-12 * model.exact_volume) << info.name;
+    EXPECT_GE(r.mesh.points.size(), model.surface.points.size());
+  }
+}
+
+TEST(Tetrahedralize, FinerTargetGivesMoreTets) {
+  const auto model = datasets::make_model("box", 0.5);
+  kernels::TetrahedralizeParams coarse, fine;
+  coarse.target_edge = 0.5;
+  fine.target_edge = 0.125;
+  const auto a = kernels::tetrahedralize_surface(model.surface, coarse);
+  const auto b = kernels::tetrahedralize_surface(model.surface, fine);
+  EXPECT_GT(b.mesh.tets.size(), 8 * a.mesh.tets.size() / 2);
+  // Volume bound: no tet larger than the regular tet of the target edge.
+  const double vmax = std::pow(0.125, 3) / (6 * std::sqrt(2.0));
+  for (TetId t = 0; t < b.mesh.num_tets(); ++t) EXPECT_LE(b.mesh.volume(t), vmax * (1 + 1e-9));
+  expect_valid_solid_mesh(model.surface, b, 1e-12, "fine box");
+}
+
+TEST(Tetrahedralize, RejectsOpenSurfaces) {
+  auto model = datasets::make_model("box", 0.5);
+  model.surface.tris.pop_back();
+  EXPECT_THROW(
+      {
+        try {
+          kernels::tetrahedralize_surface(model.surface, {});
+        } catch (const GeometryError& e) {
+          EXPECT_NE(std::string(e.what()).find("open"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      GeometryError);
+}
+
+TEST(Tetrahedralize, RejectsInwardOrientedSurfaces) {
+  auto model = datasets::make_model("box", 0.5);
+  flip_orientation(model.surface);
+  EXPECT_THROW(kernels::tetrahedralize_surface(model.surface, {}), GeometryError);
+}
+
+TEST(Tetrahedralize, RejectsSelfIntersectingSurfaces) {
+  // Two boxes overlapping in space, as one surface: closed, manifold, oriented, but not a solid.
+  auto a = datasets::make_model("box", 0.5);
+  const auto b = datasets::make_model("box", 0.5);
+  const index_t o = a.surface.num_vertices();
+  for (const Vec3& p : b.surface.points) a.surface.points.push_back(p + Vec3(0.6, 0.3, 0.2));
+  for (Tri t : b.surface.tris) a.surface.tris.push_back({t[0] + o, t[1] + o, t[2] + o});
+  EXPECT_THROW(kernels::tetrahedralize_surface(a.surface, {}), GeometryError);
+}
+
+TEST(Tetrahedralize, RejectsEmptySurfaces) { EXPECT_THROW(kernels::tetrahedralize_surface({}, {}), GeometryError); }
+
+// The paper's "tet input" on the public models: volume equals the enclosed volume.
+class SharedModel : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SharedModel, VolumeEqualsEnclosedVolume) {
+  const auto dir = test::shared_datasets_dir();
+  if (!dir) GTEST_SKIP() << "../shared/datasets is absent";
+  const auto path = *dir / (GetParam() + ".off");
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  const TriSurface s = io::read_off(path);
+  const auto r = kernels::tetrahedralize_surface(s, {});
+  expect_valid_solid_mesh(s, r, 1e-9, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Datasets, SharedModel,
+                         ::testing::Values("fandisk", "rockerarm", "gear", "master_cylinder", "grayloc", "cylinder",
+                                           "fertility", "bunny", "bone", "skull", "pig", "david"));
+
+}  // namespace
+}  // namespace hexflow
