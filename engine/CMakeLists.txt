@@ -8,6 +8,9 @@ add_library(hexflow_engine
   src/surface_mesh.cpp
   src/cell_tables.cpp
   src/hexdom_mesh.cpp
+  src/mesh_edges.cpp
+  src/aabb_tree.cpp
+  src/self_intersection.cpp
   src/io/atomic_file.cpp
   src/io/format.cpp
   src/io/medit.cpp

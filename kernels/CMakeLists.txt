@@ -2,6 +2,13 @@
 add_library(hexflow_kernels
   src/tetgen/tetgen_adapter.cpp
   src/tetgen/tetrahedralize.cpp
+  src/sparse/csr_assembly.cpp
+  src/sparse/pcg.cpp
+  src/frames/cube_rotations.cpp
+  src/frames/sh_l4.cpp
+  src/frames/boundary_frames.cpp
+  src/frames/frame_field.cpp
+  src/frames/singularities.cpp
 )
 add_library(hexflow::kernels ALIAS hexflow_kernels)
 target_include_directories(hexflow_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/engine/self_intersection.h"
 #include "hexflow/engine/tet_adjacency.h"
 
 namespace hexflow::apps {
@@ -37,7 +38,11 @@ int info_surface(const std::filesystem::path& path, std::ostream& out) {
   out << fmt::format("area:             {:.10g}\n", c.area);
   out << fmt::format("enclosed volume:  {:.10g}{}\n", c.signed_volume, c.closed() ? "" : " (open surface: meaningless)");
   print_surface_check(out, c, "surface:", s.tris.size());
-  out << fmt::format("solid boundary:   {}{}\n", yes_no(c.is_closed_solid_boundary() && c.signed_volume > 0),
+  const SelfIntersections si = find_self_intersections(s);
+  out << fmt::format("  intersecting:   {} pairs of triangles{}\n", si.count,
+                     si.count ? fmt::format(" (first: {} and {})", si.examples[0].first, si.examples[0].second) : "");
+  const bool solid = c.is_closed_solid_boundary() && c.signed_volume > 0 && si.count == 0;
+  out << fmt::format("solid boundary:   {}{}\n", yes_no(solid),
                      c.is_closed_solid_boundary() && !(c.signed_volume > 0) ? " (oriented inwards)" : "");
   return 0;
 }

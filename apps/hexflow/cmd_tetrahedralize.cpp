@@ -13,6 +13,7 @@ namespace {
 struct TetrahedralizeArgs {
   std::string in, out;
   double size = 0;
+  double quality = 1.414;
   bool force = false;
 };
 
@@ -25,6 +26,7 @@ int tetrahedralize(const TetrahedralizeArgs& a, Streams io) {
   io::check_writable(out, a.force);  // before the heavy work
   graph::TetInputOptions opt;
   opt.surface_target_edge = a.size;
+  opt.surface_quality = a.quality;
   const graph::TetInput t = graph::load_tet_input(in, opt);
   io::write_volume(out, to_hexdom(t.mesh), io::WriteOptions{a.force});
   io.out << fmt::format("wrote {}: {} vertices, {} tetrahedra from {} triangles (target edge {:.6g}, {} Steiner points, "
@@ -37,12 +39,15 @@ int tetrahedralize(const TetrahedralizeArgs& a, Streams io) {
 
 Action add_tetrahedralize_command(CLI::App& app, CommonOptions& common, Streams io) {
   auto* cmd = app.add_subcommand("tetrahedralize", "Tetrahedralize the solid bounded by a closed, manifold, "
-                                                   "outward-oriented surface with TetGen (quality bound 1.414)");
+                                                   "outward-oriented surface with TetGen ");
   auto a = std::make_shared<TetrahedralizeArgs>();
   cmd->add_option("SURFACE", a->in, "Closed surface (.obj .off .stl)")->required();
   cmd->add_option("-o,--output", a->out, "Output tet mesh (.mesh .msh .vtu .node)")->required();
   cmd->add_option("--size", a->size, "Target tet edge length (default: the surface's average edge length)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--quality", a->quality, "TetGen radius-edge ratio bound (0: no quality refinement)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_flag("--force", a->force, "Overwrite the output if it exists");
   add_threads_option(*cmd, common);
   return [a, io]() { return tetrahedralize(*a, io); };

@@ -5,12 +5,27 @@
 #include <cmath>
 #include <limits>
 
+#include "detail/expansion.h"
 #include "hexflow/engine/parallel.h"
 
 namespace hexflow {
 
 double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return (b - a).dot((c - a).cross(d - a)) / 6.0;
+}
+
+int orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  using namespace detail;
+  Expansion u[3], v[3], w[3];
+  for (int k = 0; k < 3; ++k) {
+    u[k] = difference(b[k], a[k]);
+    v[k] = difference(c[k], a[k]);
+    w[k] = difference(d[k], a[k]);
+  }
+  auto minor = [&](int i, int j) { return add(multiply(v[i], w[j]), negate(multiply(v[j], w[i]))); };
+  const Expansion det =
+      add(add(multiply(u[0], minor(1, 2)), negate(multiply(u[1], minor(0, 2)))), multiply(u[2], minor(0, 1)));
+  return sign(det);
 }
 
 int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -24,7 +39,7 @@ int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double bound = 8.0 * std::numeric_limits<double>::epsilon() * permanent;
   if (det > bound) return 1;
   if (det < -bound) return -1;
-  return 0;
+  return orient3d_exact(a, b, c, d);
 }
 
 Vec3 triangle_area_vector(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a); }

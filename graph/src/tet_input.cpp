@@ -39,6 +39,7 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     const TriSurface surface = io::read_surface(path);
     kernels::TetrahedralizeParams params;
     params.target_edge = options.surface_target_edge;
+    params.radius_edge_ratio = options.surface_quality;
     kernels::TetrahedralizeResult r;
     try {
       r = kernels::tetrahedralize_surface(surface, params);

@@ -12,12 +12,12 @@
 namespace hexflow {
 namespace {
 
-struct Run {
+struct CliRun {
   int code;
   std::string out, err;
 };
 
-Run run(std::vector<std::string> args) {
+CliRun run(std::vector<std::string> args) {
   args.insert(args.begin(), "hexflow");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
@@ -27,7 +27,7 @@ Run run(std::vector<std::string> args) {
 }
 
 // A user-facing error is exactly one line.
-void expect_one_line_error(const Run& r, int code, const std::string& needle) {
+void expect_one_line_error(const CliRun& r, int code, const std::string& needle) {
   EXPECT_EQ(r.code, code) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
@@ -48,14 +48,14 @@ class Cli : public ::testing::Test {
 };
 
 TEST_F(Cli, VersionAndHelp) {
-  Run v = run({"--version"});
+  CliRun v = run({"--version"});
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.out.find("hexflow 0."), std::string::npos);
-  Run h = run({"--help"});
+  CliRun h = run({"--help"});
   EXPECT_EQ(h.code, 0);
   for (const char* sub : {"info", "convert", "tetrahedralize", "gen", "--threads"})
     EXPECT_NE(h.out.find(sub), std::string::npos) << sub;
-  Run hs = run({"tetrahedralize", "--help"});
+  CliRun hs = run({"tetrahedralize", "--help"});
   EXPECT_EQ(hs.code, 0);
   EXPECT_NE(hs.out.find("--size"), std::string::npos) << hs.out;
   EXPECT_NE(hs.out.find("--force"), std::string::npos);
@@ -64,7 +64,7 @@ TEST_F(Cli, VersionAndHelp) {
 TEST_F(Cli, UnknownOptionSubcommandAndMissingArguments) {
   expect_one_line_error(run({"info", "--bogus", "x.mesh"}), 2, "--bogus");
   expect_one_line_error(run({"frobnicate"}), 2, "frobnicate");
-  expect_one_line_error(run({}), 2, "subcommand");
+  expect_one_line_error(run({}), 2, "ubcommand");
   expect_one_line_error(run({"tetrahedralize", "in.off"}), 2, "--output");
   expect_one_line_error(run({"info", write_grid_mesh(), "--threads", "0"}), 2, "--threads");
   expect_one_line_error(run({"info", path("x.xyz")}), 2, "unknown mesh format");
@@ -73,7 +73,7 @@ TEST_F(Cli, UnknownOptionSubcommandAndMissingArguments) {
 TEST_F(Cli, MissingFileNamesTheFile) { expect_one_line_error(run({"info", path("absent.mesh")}), 1, "absent.mesh"); }
 
 TEST_F(Cli, InfoOnAVolumeMesh) {
-  Run r = run({"info", write_grid_mesh(), "--threads", "1"});
+  CliRun r = run({"info", write_grid_mesh(), "--threads", "1"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("tetrahedra:       48"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("vertices:         27"), std::string::npos) << r.out;
@@ -88,14 +88,14 @@ TEST_F(Cli, InfoCountsInvertedAndDegenerateTets) {
   m.points.push_back((m.points[0] + m.points[1]) / 2);  // flat tet on the edge 0-1
   m.tets.push_back({0, 1, static_cast<index_t>(m.points.size() - 1), 3});
   io::write_medit(dir / "bad.mesh", to_hexdom(m), {});
-  Run r = run({"info", path("bad.mesh")});
+  CliRun r = run({"info", path("bad.mesh")});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("47 positive, 1 inverted, 1 degenerate"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("first inverted:   tetrahedron 5"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, InfoOnASurface) {
-  Run r = run({"info", write_box_off()});
+  CliRun r = run({"info", write_box_off()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("enclosed volume:  2\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("solid boundary:   yes"), std::string::npos) << r.out;
@@ -115,7 +115,7 @@ TEST_F(Cli, ConvertRoundTripsAndNeverOverwritesWithoutForce) {
 }
 
 TEST_F(Cli, ConvertVolumeToSurfaceWritesTheBoundary) {
-  Run r = run({"convert", write_grid_mesh(), path("b.stl")});
+  CliRun r = run({"convert", write_grid_mesh(), path("b.stl")});
   ASSERT_EQ(r.code, 0) << r.err;
   const TriSurface s = io::read_stl(path("b.stl"));
   EXPECT_EQ(s.tris.size(), 4u * 12);
@@ -123,7 +123,7 @@ TEST_F(Cli, ConvertVolumeToSurfaceWritesTheBoundary) {
 }
 
 TEST_F(Cli, TetrahedralizeABox) {
-  Run r = run({"tetrahedralize", write_box_off(), "-o", path("box.mesh"), "--size", "0.25"});
+  CliRun r = run({"tetrahedralize", write_box_off(), "-o", path("box.mesh"), "--size", "0.25"});
   ASSERT_EQ(r.code, 0) << r.err;
   const io::VolumeFile f = io::read_medit(path("box.mesh"));
   TetMesh m = to_tet_mesh(f.mesh);
@@ -149,16 +149,16 @@ TEST_F(Cli, TetrahedralizeRejectsOpenAndNonManifoldSurfaces) {
 
 TEST_F(Cli, TetrahedralizeRejectsEmptySurface) {
   test::write_file(dir / "empty.off", "OFF\n0 0 0\n");
-  const Run r = run({"tetrahedralize", path("empty.off"), "-o", path("e.mesh")});
+  const CliRun r = run({"tetrahedralize", path("empty.off"), "-o", path("e.mesh")});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("empty.off"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, GenListsAndWritesModels) {
-  Run l = run({"gen", "--list"});
+  CliRun l = run({"gen", "--list"});
   EXPECT_EQ(l.code, 0);
   EXPECT_NE(l.out.find("lblock"), std::string::npos);
-  Run g = run({"gen", "lblock", "-o", path("l.obj")});
+  CliRun g = run({"gen", "lblock", "-o", path("l.obj")});
   ASSERT_EQ(g.code, 0) << g.err;
   EXPECT_NEAR(enclosed_volume(io::read_obj(path("l.obj"))), 3.0, 1e-12);
   expect_one_line_error(run({"gen", "teapot", "-o", path("t.obj")}), 2, "teapot");

@@ -81,7 +81,9 @@ TEST(CellTables, GmshPermutationMapsTheGmshReferenceToAPositiveCell) {
     for (std::size_t i = 0; i < g.size(); ++i) ours[info.to_gmsh[i]] = g[i];
     EXPECT_GT(cell_volume(t, ours, iota_ids(g.size())), 0) << info.name;
     // And the identity reading would invert prisms: the permutation is not decorative.
-    if (t == CellType::Prism) EXPECT_LT(cell_volume(t, g, iota_ids(g.size())), 0);
+    if (t == CellType::Prism) {
+      EXPECT_LT(cell_volume(t, g, iota_ids(g.size())), 0);
+    }
   }
 }
 

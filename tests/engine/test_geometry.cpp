@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/geometry.h"
@@ -22,6 +23,22 @@ TEST(Geometry, Orient3dIsZeroOnExactlyCoplanarPointsFarFromTheOrigin) {
   const Vec3 a = o, b = o + Vec3(1, 0, 0), c = o + Vec3(0, 1, 0), d = o + Vec3(0.25, 0.75, 0);
   EXPECT_EQ(orient3d(a, b, c, d), 0);
   EXPECT_EQ(orient3d(a, b, c, d + Vec3(0, 0, 1e-3)), 1);
+}
+
+TEST(Geometry, Orient3dIsExactBeyondTheFilter) {
+  // d sits on the plane z = x + y up to the rounding of 0.1 + 0.2, which is above the exact sum.
+  const Vec3 a(0, 0, 0), b(1, 0, 1), c(0, 1, 1), d(0.1, 0.2, 0.1 + 0.2);
+  EXPECT_EQ(orient3d(a, b, c, d), 1);
+  EXPECT_EQ(orient3d(a, b, c, Vec3(0.5, 0.25, 0.75)), 0);  // exactly on it
+  EXPECT_EQ(orient3d(b, a, c, d), -1);
+  // Random inputs: the filtered predicate always equals the exact one.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng)), q(u(rng), u(rng), u(rng)), r(u(rng), u(rng), u(rng));
+    const Vec3 s = i % 2 ? Vec3(u(rng), u(rng), u(rng)) : Vec3(p + 0.5 * (q - p) + 0.25 * (r - p));
+    EXPECT_EQ(orient3d(p, q, r, s), orient3d_exact(p, q, r, s));
+  }
 }
 
 TEST(Geometry, BoundingBoxOfPoints) {

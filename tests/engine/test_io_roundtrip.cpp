@@ -138,7 +138,7 @@ TEST(IoRoundTrip, OverwriteReplacesTheFile) {
 // A closed octahedron whose vertices are numbered by first use, as the STL reader numbers them.
 TriSurface octahedron() {
   TriSurface s;
-  s.points = {{0, 0, 1.5}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0.1, 0.2, -1.25}};
+  s.points = {{0, 0, 1.5}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0.125, 0.25, -1.25}};
   s.tris = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}, {5, 2, 1}, {5, 3, 2}, {5, 4, 3}, {5, 1, 4}};
   return s;
 }

@@ -65,7 +65,9 @@ TEST(TetAdjacency, MatchesBruteForceOnRandomMeshes) {
     EXPECT_EQ(adj.opposite, brute_force_opposite(m)) << "seed " << seed;
     EXPECT_EQ(adj.num_nonmanifold_facets, 0u);
     for (FacetId f = 0; f < adj.opposite.size(); ++f)
-      if (adj[f] != kBorder) EXPECT_EQ(adj[adj[f]], f);
+      if (adj[f] != kBorder) {
+        EXPECT_EQ(adj[adj[f]], f);
+      }
   }
 }
 

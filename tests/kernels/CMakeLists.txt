@@ -1,4 +1,6 @@
 hexflow_add_test(test_kernels
   test_tetrahedralize.cpp
+  test_sparse.cpp
+  test_frames_math.cpp
 )
 target_link_libraries(test_kernels PRIVATE hexflow::kernels hexflow::datasets)

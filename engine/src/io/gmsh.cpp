@@ -251,7 +251,8 @@ void write_block(detail::TextWriter& w, CellType type, const std::vector<std::ar
 
 VolumeFile read_gmsh(const fs::path& path) {
   const std::string name = path.string();
-  const std::string text = detail::read_file_bytes(path, name);
+  const detail::FileBytes bytes = detail::read_file_bytes(path, name);
+  const std::string_view text = bytes.view();
   return GmshReader(text, name).read();
 }
 

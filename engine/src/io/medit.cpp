@@ -129,14 +129,14 @@ class MeditReader {
     const std::size_t n = sc_.declared_count(plural(type), 2 * (N + 1));
     const std::span<const std::uint8_t> perm = cell_info(type).to_gmsh;
     const std::string expected = fmt::format("{} vertex indices", N);
-    const std::size_t base = dst.size();
-    dst.resize(base + n);
+    dst.reserve(dst.size() + n);  // reserve, not resize: no zero-filling of 160 MB for 10 M tets
     sc_.begin_section(fmt::format("section {}", kw), n);
     for (std::size_t i = 0; i < n; ++i) {
       sc_.set_read(i);
-      auto& c = dst[base + i];
+      std::array<index_t, N> c;
       for (std::size_t k = 0; k < N; ++k) c[perm[k]] = sc_.index(expected.c_str(), "vertex index", 1, nverts);
       sc_.integer("cell reference");
+      dst.push_back(c);
     }
     sc_.end_section();
   }
@@ -161,7 +161,7 @@ class MeditReader {
 
   // One index per record (corners, ridges, required entities), in 1..range.
   void indices(std::string_view kw, const char* noun, std::size_t range, std::vector<index_t>* dst) {
-    const std::size_t n = sc_.declared_count("records", 2);
+    const std::size_t n = sc_.declared_count("entries", 2);
     if (dst) dst->reserve(dst->size() + n);
     sc_.begin_section(fmt::format("section {}", kw), n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -173,7 +173,7 @@ class MeditReader {
   }
 
   void skip(std::string_view kw, int fields) {
-    const std::size_t n = sc_.declared_count("records", 2 * static_cast<std::size_t>(fields));
+    const std::size_t n = sc_.declared_count("entries", 2 * static_cast<std::size_t>(fields));
     sc_.begin_section(fmt::format("section {}", kw), n);
     for (std::size_t i = 0; i < n; ++i) {
       sc_.set_read(i);
@@ -203,7 +203,8 @@ void write_cells(detail::TextWriter& w, const char* keyword, CellType type, cons
 
 VolumeFile read_medit(const fs::path& path) {
   const std::string name = path.string();
-  const std::string text = detail::read_file_bytes(path, name);
+  const detail::FileBytes bytes = detail::read_file_bytes(path, name);
+  const std::string_view text = bytes.view();
   return MeditReader(text, name).read();
 }
 

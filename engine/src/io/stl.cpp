@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <bit>
+#include <cctype>
 #include <cfloat>
 #include <cstring>
 #include <unordered_map>
@@ -135,7 +136,8 @@ bool starts_with_solid(std::string_view bytes) {
 
 TriSurface read_stl(const fs::path& path) {
   const std::string name = path.string();
-  const std::string bytes = detail::read_file_bytes(path, name);
+  const detail::FileBytes file_bytes = detail::read_file_bytes(path, name);
+  const std::string_view bytes = file_bytes.view();
   if (bytes.empty()) throw InputError(name, FileLocation::byte(0), "file is empty");
   if (bytes.size() >= kHeader) {
     const std::uint64_t n = load_le32(bytes.data() + 80);

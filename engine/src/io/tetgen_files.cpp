@@ -87,12 +87,12 @@ void read_elements(std::string_view text, const std::string& file, std::uint64_t
   sc.check_count(n, "tetrahedra", 2 * (1 + corners + nattr));
 
   const std::string expected = fmt::format("{} node indices", corners);
-  tets.resize(n);
+  tets.reserve(n);
   sc.begin_section("the tetrahedron list", n);
   for (std::size_t i = 0; i < n; ++i) {
     sc.set_read(i);
     sc.integer("tetrahedron id");
-    Tet& t = tets[i];
+    Tet& t = tets.emplace_back();
     for (int k = 0; k < 4; ++k) t[k] = sc.index(expected.c_str(), "node index", first, nv);
     // Quadratic tets list their 4 corners first; the edge midpoints are checked, then dropped.
     for (std::uint64_t k = 4; k < corners; ++k) sc.index(expected.c_str(), "node index", first, nv);
@@ -110,10 +110,12 @@ VolumeFile read_tetgen(const fs::path& path) {
   const std::string ele_name = p.ele.string();
   std::uint64_t first;
   {
-    const std::string text = detail::read_file_bytes(p.node, node_name);
+    const detail::FileBytes bytes = detail::read_file_bytes(p.node, node_name);
+    const std::string_view text = bytes.view();
     first = read_nodes(text, node_name, out.mesh.points);
   }
-  const std::string text = detail::read_file_bytes(p.ele, ele_name);
+  const detail::FileBytes bytes = detail::read_file_bytes(p.ele, ele_name);
+  const std::string_view text = bytes.view();
   read_elements(text, ele_name, first, out.mesh.points.size(), out.mesh.tets);
   return out;
 }

@@ -110,6 +110,7 @@ class VtuReader {
       }
       case Kind::Connectivity:
         conn_.clear();
+        conn_.reserve(std::min<std::size_t>(content.size() / 2, 4 * num_cells_));  // exact for tet meshes
         while (!sc.at_end()) conn_.push_back(sc.index("vertex index", "vertex index", 0, num_points_));
         have_conn_ = true;
         break;
@@ -134,6 +135,12 @@ class VtuReader {
     VolumeFile out;
     HexDomMesh& m = out.mesh;
     m.points = std::move(points_);
+    std::size_t per_type[256] = {};
+    for (std::uint64_t t : types_) ++per_type[t & 0xff];
+    m.tets.reserve(per_type[10]);
+    m.hexes.reserve(per_type[12]);
+    m.prisms.reserve(per_type[13]);
+    m.pyramids.reserve(per_type[14]);
     std::uint64_t begin = 0;
     for (std::size_t i = 0; i < offsets_.size(); ++i) {
       const std::uint64_t end = offsets_[i];
@@ -226,7 +233,8 @@ void write_connectivity(detail::TextWriter& w, const std::vector<std::array<inde
 
 VolumeFile read_vtu(const fs::path& path) {
   const std::string name = path.string();
-  const std::string text = detail::read_file_bytes(path, name);
+  const detail::FileBytes bytes = detail::read_file_bytes(path, name);
+  const std::string_view text = bytes.view();
   return VtuReader(text, name).read();
 }
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "hexflow/engine/errors.h"
+#include "hexflow/engine/self_intersection.h"
 #include "tetgen_adapter.h"
 
 namespace hexflow::kernels {
@@ -23,6 +24,12 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
     throw GeometryError("the surface does not bound a solid: " + check.first_problem());
   if (!(check.signed_volume > 0))
     throw GeometryError("the surface encloses a non-positive volume (it is oriented inwards)");
+  // TetGen can crash on self-intersecting input instead of reporting it: check first.
+  const SelfIntersections si = find_self_intersections(surface);
+  if (si.count)
+    throw GeometryError("the surface intersects itself: " + std::to_string(si.count) +
+                        " pairs of triangles (first: triangles " + std::to_string(si.examples[0].first) + " and " +
+                        std::to_string(si.examples[0].second) + ")");
 
   TetrahedralizeResult result;
   result.target_edge = params.target_edge > 0 ? params.target_edge : average_edge_length(surface);
@@ -30,12 +37,13 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
     throw GeometryError("cannot derive a positive target edge length from the surface");
 
   // p: PLC input; q: radius-edge bound; a: volume bound of a regular tet of the target edge
-  // (h^3 / (6 sqrt 2)); Y: no Steiner points on the surface; Q: quiet.
+  // (h^3 / (6 sqrt 2)); M: never merge nearly coplanar facets (that would move the boundary);
+  // Y: no Steiner points on the surface; Q: quiet.
   std::string sw = "p";
   if (params.radius_edge_ratio > 0) sw += "q" + number(params.radius_edge_ratio);
   sw += "a" + number(std::pow(result.target_edge, 3) / (6.0 * std::sqrt(2.0)));
   if (!params.split_boundary) sw += "Y";
-  sw += "Q";
+  sw += "MQ";
   result.switches = sw;
 
   detail::TetgenRun run = detail::run_tetgen_plc(surface.points, surface.tris, sw);

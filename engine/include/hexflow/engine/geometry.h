@@ -17,9 +17,12 @@ using Tri = std::array<index_t, 3>;
 /// Signed volume of (a,b,c,d): det(b-a, c-a, d-a) / 6, positive for a positively oriented tet.
 double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
-/// Sign of det(b-a, c-a, d-a): +1, -1, or 0 when |det| is within the floating-point error bound
-/// of its terms (a filtered test: 0 means "not distinguishable from flat in double precision").
+/// Exact sign of det(b-a, c-a, d-a): +1, -1, or 0 only for exactly coplanar points. A
+/// floating-point filter decides almost every case; the rest is evaluated exactly with
+/// expansion arithmetic (Shewchuk 1997).
 int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+/// The exact evaluation alone (slow; for tests and the filter's fallback).
+int orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 /// Area vector (b-a) x (c-a) / 2: its direction is the right-hand normal of (a,b,c).
 Vec3 triangle_area_vector(const Vec3& a, const Vec3& b, const Vec3& c);

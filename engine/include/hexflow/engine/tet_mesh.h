@@ -26,7 +26,7 @@ struct TetMesh {
 struct TetOrientation {
   std::size_t positive = 0;
   std::size_t inverted = 0;    ///< negative volume
-  std::size_t degenerate = 0;  ///< orient3d == 0 (flat to double precision) or repeated vertex
+  std::size_t degenerate = 0;  ///< exactly flat (orient3d == 0) or a repeated vertex
   TetId first_inverted = kInvalid;
   TetId first_degenerate = kInvalid;
 };

@@ -4,6 +4,7 @@
 #pragma once
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -21,26 +23,41 @@
 
 namespace hexflow::io::detail {
 
-/// A whole file as bytes, read with one fread (a 300 MB mesh must not be read line by line).
+/// The bytes of a whole file. Not zero-filled first: for a 300 MB mesh that would be a
+/// noticeable share of the reading time.
+class FileBytes {
+ public:
+  FileBytes() = default;
+  explicit FileBytes(std::size_t n) : data_(n ? new char[n] : nullptr), size_(n) {}
+  char* data() { return data_.get(); }
+  std::string_view view() const { return {data_.get(), size_}; }
+  std::size_t size() const { return size_; }
+  void shrink(std::size_t n) { size_ = std::min(size_, n); }
+
+ private:
+  std::unique_ptr<char[]> data_;
+  std::size_t size_ = 0;
+};
+
+/// A whole file, read with one fread (a 300 MB mesh must not be read line by line).
 /// Throws InputError naming `name` if it cannot be opened or read.
-inline std::string read_file_bytes(const std::filesystem::path& path, const std::string& name) {
+inline FileBytes read_file_bytes(const std::filesystem::path& path, const std::string& name) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(name, {}, "is a folder, not a file");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(name, {}, fmt::format("cannot open file: {}", std::strerror(errno)));
-  std::string bytes;
   const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > 0) {
-    bytes.resize(static_cast<std::size_t>(size));
-    const std::size_t got = std::fread(bytes.data(), 1, bytes.size(), f);
-    const bool bad = std::ferror(f) != 0;
-    const int err = errno;
+  if (ec || size == 0) {
     std::fclose(f);
-    if (bad) throw InputError(name, {}, fmt::format("read failed: {}", std::strerror(err)));
-    bytes.resize(got);  // the file may have shrunk since file_size()
-  } else {
-    std::fclose(f);
+    return {};
   }
+  FileBytes bytes(static_cast<std::size_t>(size));
+  const std::size_t got = std::fread(bytes.data(), 1, bytes.size(), f);
+  const bool bad = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (bad) throw InputError(name, {}, fmt::format("read failed: {}", std::strerror(err)));
+  bytes.shrink(got);  // the file may have shrunk since file_size()
   return bytes;
 }
 

@@ -46,12 +46,16 @@ class XmlCursor {
       if (rest.starts_with("<!--")) skip_past("-->", "end of comment");
       else if (rest.starts_with("<?")) skip_past("?>", "end of processing instruction");
       else if (rest.starts_with("<!")) skip_past(">", "'>'");
-      else return parse_tag(tag);
+      else {
+        parse_tag(tag);
+        return true;
+      }
     }
   }
 
   /// The text inside `open` up to its next child or end tag, and the line it starts on; child
-  /// elements before the text (VTK's <InformationKey>) are skipped. Leaves the cursor at the '<'.
+  /// elements and comments before the text (VTK's <InformationKey>) are skipped. Leaves the
+  /// cursor at the '<'.
   std::pair<std::string_view, std::size_t> content(const XmlTag& open) {
     if (open.self_closing) return {std::string_view{}, open.line};
     for (;;) {
@@ -65,8 +69,12 @@ class XmlCursor {
         return {before, line};
       }
       pos_ = lt;
+      if (text_.substr(lt).starts_with("<!--")) {
+        skip_past("-->", "end of comment");
+        continue;
+      }
       XmlTag child;
-      if (!parse_tag(child)) fail_eof(fmt::format("</{}>", open.name).c_str());
+      parse_tag(child);
       skip_content(child);
     }
   }
@@ -114,7 +122,7 @@ class XmlCursor {
   static bool is_name_end(char c) { return is_space(c) || c == '/' || c == '>' || c == '='; }
 
   // Parses the tag starting at pos_ ('<'); moves past its '>'.
-  bool parse_tag(XmlTag& tag) {
+  void parse_tag(XmlTag& tag) {
     tag = XmlTag{};
     tag.line = line_at(pos_);
     std::size_t p = pos_ + 1;
@@ -150,7 +158,6 @@ class XmlCursor {
       p = close + 1;
     }
     pos_ = p + 1;
-    return true;
   }
 
   std::string_view text_;

@@ -9,6 +9,7 @@ namespace hexflow::graph {
 
 struct TetInputOptions {
   double surface_target_edge = 0;  ///< for surface inputs: TetGen target edge (0 = surface average)
+  double surface_quality = 1.414;  ///< TetGen radius-edge bound (0 = none)
 };
 
 struct TetInput {

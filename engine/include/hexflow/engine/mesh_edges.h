@@ -1,0 +1,30 @@
+/// MeshEdges: the unique edges of a tet mesh (sorted, i < j) and the edges around each vertex.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "hexflow/engine/tet_mesh.h"
+
+namespace hexflow {
+
+using EdgeId = index_t;
+
+struct MeshEdges {
+  std::vector<std::array<VertId, 2>> edges;  ///< #E, (i, j) with i < j, sorted lexicographically
+  std::vector<std::size_t> vertex_ptr;       ///< #V + 1: edges around v are vertex_edge[vertex_ptr[v] ..)
+  std::vector<EdgeId> vertex_edge;           ///< 2 #E, increasing edge ids per vertex
+
+  index_t num_edges() const { return static_cast<index_t>(edges.size()); }
+  /// Id of edge {a, b}, or kInvalid if it is not an edge (binary search).
+  EdgeId find(VertId a, VertId b) const;
+  /// The other end of edge e seen from v.
+  VertId other(EdgeId e, VertId v) const { return edges[e][0] == v ? edges[e][1] : edges[e][0]; }
+};
+
+/// Built with a parallel sort of the 6 #T tet edges; deterministic.
+MeshEdges build_mesh_edges(const TetMesh& mesh);
+
+/// The 6 edge ids of each tet, in kTetEdges order (6 #T).
+std::vector<EdgeId> tet_edge_ids(const TetMesh& mesh, const MeshEdges& edges);
+
+}  // namespace hexflow

@@ -1,0 +1,149 @@
+#include "hexflow/engine/self_intersection.h"
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hexflow/engine/aabb_tree.h"
+#include "hexflow/engine/parallel.h"
+
+namespace hexflow {
+
+namespace {
+using Tri3 = std::array<Vec3, 3>;
+
+// 2D orientation after dropping coordinate `drop`.
+double orient2d(const Vec3& a, const Vec3& b, const Vec3& c, int drop) {
+  const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+  return (b[u] - a[u]) * (c[v] - a[v]) - (b[v] - a[v]) * (c[u] - a[u]);
+}
+int sgn(double x) { return (x > 0) - (x < 0); }
+
+int dominant_axis(const Tri3& t) {
+  const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]).cwiseAbs();
+  return n.x() >= n.y() && n.x() >= n.z() ? 0 : (n.y() >= n.z() ? 1 : 2);
+}
+
+// Closed segments [a,b] and [c,d] in the plane meet.
+bool segments_meet_2d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int drop) {
+  const int s1 = sgn(orient2d(a, b, c, drop)), s2 = sgn(orient2d(a, b, d, drop));
+  const int s3 = sgn(orient2d(c, d, a, drop)), s4 = sgn(orient2d(c, d, b, drop));
+  if (s1 * s2 > 0 || s3 * s4 > 0) return false;
+  if (s1 == 0 && s2 == 0) {  // collinear: overlapping projections on the line
+    const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+    const int k = std::abs(b[u] - a[u]) >= std::abs(b[v] - a[v]) ? u : v;
+    return std::max(std::min(a[k], b[k]), std::min(c[k], d[k])) <= std::min(std::max(a[k], b[k]), std::max(c[k], d[k]));
+  }
+  return true;
+}
+
+bool point_in_triangle_2d(const Vec3& p, const Tri3& t, int drop) {
+  const int s0 = sgn(orient2d(t[0], t[1], p, drop)), s1 = sgn(orient2d(t[1], t[2], p, drop)),
+            s2 = sgn(orient2d(t[2], t[0], p, drop));
+  return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
+}
+
+bool coplanar_triangles_meet(const Tri3& a, const Tri3& b) {
+  const int drop = dominant_axis(a);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (segments_meet_2d(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3], drop)) return true;
+  return point_in_triangle_2d(a[0], b, drop) || point_in_triangle_2d(b[0], a, drop);
+}
+
+// Closed segment [p,q] meets closed triangle t (t not degenerate).
+bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Tri3& t) {
+  const int sp = orient3d(t[0], t[1], t[2], p), sq = orient3d(t[0], t[1], t[2], q);
+  if (sp * sq > 0) return false;
+  if (sp == 0 && sq == 0) {
+    const int drop = dominant_axis(t);
+    for (int j = 0; j < 3; ++j)
+      if (segments_meet_2d(p, q, t[j], t[(j + 1) % 3], drop)) return true;
+    return point_in_triangle_2d(p, t, drop);
+  }
+  // The crossing point is inside t iff the segment turns the same way around all three edges.
+  const int s0 = orient3d(p, q, t[0], t[1]), s1 = orient3d(p, q, t[1], t[2]), s2 = orient3d(p, q, t[2], t[0]);
+  return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
+}
+
+// Disjoint vertex sets: some edge of one triangle meets the other (that is where the
+// intersection segment of two non-coplanar triangles ends), or they overlap in a common plane.
+bool disjoint_triangles_meet(const Tri3& a, const Tri3& b) {
+  const bool coplanar = orient3d(a[0], a[1], a[2], b[0]) == 0 && orient3d(a[0], a[1], a[2], b[1]) == 0 &&
+                        orient3d(a[0], a[1], a[2], b[2]) == 0;
+  if (coplanar) return coplanar_triangles_meet(a, b);
+  for (int i = 0; i < 3; ++i) {
+    if (segment_meets_triangle(a[i], a[(i + 1) % 3], b)) return true;
+    if (segment_meets_triangle(b[i], b[(i + 1) % 3], a)) return true;
+  }
+  return false;
+}
+
+// Direction x strictly inside the wedge (d, e) at a common apex, in the plane.
+bool strictly_inside_wedge(const Vec3& apex, const Vec3& d, const Vec3& e, const Vec3& x, int drop) {
+  const int s = sgn(orient2d(apex, d, e, drop));
+  return s != 0 && sgn(orient2d(apex, d, x, drop)) == s && sgn(orient2d(apex, x, e, drop)) == s;
+}
+}  // namespace
+
+bool triangles_intersect(const Tri3& a, const Tri3& b) {
+  // Shared vertices (by exact position).
+  int sa[3], sb[3], n = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (a[i] == b[j]) sa[n] = i, sb[n] = j, ++n;
+  if (n == 0) return disjoint_triangles_meet(a, b);
+  if (n >= 3) return true;  // the same triangle twice
+  if (n == 2) {
+    // Sharing an edge: only a fold-over (coplanar, both on the same side) is an intersection.
+    const int oa = 3 - sa[0] - sa[1], ob = 3 - sb[0] - sb[1];
+    if (orient3d(a[0], a[1], a[2], b[ob]) != 0) return false;
+    const int drop = dominant_axis(a);
+    return sgn(orient2d(a[sa[0]], a[sa[1]], a[oa], drop)) == sgn(orient2d(a[sa[0]], a[sa[1]], b[ob], drop));
+  }
+  // One shared vertex s: beyond s the triangles meet iff an opposite edge meets the other
+  // triangle, or (coplanar) their wedges at s overlap.
+  const Vec3& s = a[sa[0]];
+  const Vec3 &a1 = a[(sa[0] + 1) % 3], &a2 = a[(sa[0] + 2) % 3], &b1 = b[(sb[0] + 1) % 3], &b2 = b[(sb[0] + 2) % 3];
+  if (segment_meets_triangle(a1, a2, b) || segment_meets_triangle(b1, b2, a)) return true;
+  const bool coplanar = orient3d(a[0], a[1], a[2], b1) == 0 && orient3d(a[0], a[1], a[2], b2) == 0;
+  if (!coplanar) return false;
+  const int drop = dominant_axis(a);
+  return strictly_inside_wedge(s, a1, a2, b1, drop) || strictly_inside_wedge(s, a1, a2, b2, drop) ||
+         strictly_inside_wedge(s, b1, b2, a1, drop) || strictly_inside_wedge(s, b1, b2, a2, drop);
+}
+
+SelfIntersections find_self_intersections(const TriSurface& surface) {
+  using Range = oneapi::tbb::blocked_range<std::size_t>;
+  const std::size_t nt = surface.tris.size();
+  std::vector<BoundingBox> boxes(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (index_t v : surface.tris[t]) boxes[t].extend(surface.points[v]);
+  const AabbTree tree(boxes);
+  auto corners = [&](std::size_t t) {
+    const Tri& f = surface.tris[t];
+    return Tri3{surface.points[f[0]], surface.points[f[1]], surface.points[f[2]]};
+  };
+  // Per triangle: how many later triangles it hits, and the first one (deterministic).
+  std::vector<std::uint32_t> hits(nt, 0);
+  std::vector<index_t> first(nt, kInvalid);
+  oneapi::tbb::parallel_for(Range(0, nt, 256), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const Tri3 a = corners(i);
+      tree.for_each_overlap(boxes[i], [&](std::size_t j) {
+        if (j <= i || !triangles_intersect(a, corners(j))) return;
+        ++hits[i];
+        first[i] = std::min<index_t>(first[i], static_cast<index_t>(j));
+      });
+    }
+  });
+  SelfIntersections out;
+  for (std::size_t i = 0; i < nt; ++i) {
+    out.count += hits[i];
+    if (hits[i] && out.examples.size() < 16) out.examples.emplace_back(static_cast<index_t>(i), first[i]);
+  }
+  return out;
+}
+
+}  // namespace hexflow

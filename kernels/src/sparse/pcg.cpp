@@ -1,0 +1,100 @@
+#include "hexflow/kernels/sparse/pcg.h"
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include <cmath>
+#include <vector>
+
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/parallel.h"
+
+namespace hexflow::kernels {
+
+namespace {
+using Range = oneapi::tbb::blocked_range<std::size_t>;
+
+template <class F>
+void for_each_index(std::size_t n, F&& f) {
+  oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+  });
+}
+}  // namespace
+
+void multiply(const CsrMatrix& a, std::span<const double> x, std::span<double> y, int block) {
+  HEXFLOW_ASSERT(x.size() == std::size_t{a.cols} * block && y.size() == std::size_t{a.rows} * block);
+  const std::size_t k = static_cast<std::size_t>(block);
+  oneapi::tbb::parallel_for(Range(0, a.rows, kGrainCheap / 8), [&](const Range& r) {
+    for (std::size_t row = r.begin(); row != r.end(); ++row) {
+      double* out = &y[row * k];
+      for (std::size_t c = 0; c < k; ++c) out[c] = 0;
+      for (std::size_t e = a.row_ptr[row]; e < a.row_ptr[row + 1]; ++e) {
+        const double v = a.val[e];
+        const double* in = &x[std::size_t{a.col[e]} * k];
+        for (std::size_t c = 0; c < k; ++c) out[c] += v * in[c];
+      }
+    }
+  });
+}
+
+void CsrOperator::apply(std::span<const double> x, std::span<double> y) const { multiply(a_, x, y, block_); }
+
+std::vector<double> diagonal(const CsrMatrix& a) {
+  std::vector<double> d(a.rows, 0.0);
+  for_each_index(a.rows, [&](std::size_t row) {
+    for (std::size_t e = a.row_ptr[row]; e < a.row_ptr[row + 1]; ++e)
+      if (a.col[e] == row) d[row] = a.val[e];
+  });
+  return d;
+}
+
+double dot(std::span<const double> a, std::span<const double> b) {
+  return deterministic_sum(a.size(), 0.0, [&](std::size_t i) { return a[i] * b[i]; });
+}
+
+PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
+                    std::span<double> x, const PcgParams& params) {
+  const std::size_t n = a.size();
+  HEXFLOW_ASSERT(b.size() == n && x.size() == n && inv_diag.size() == n);
+  PcgResult result;
+  const double bnorm = std::sqrt(dot(b, b));
+  if (bnorm == 0) {
+    for_each_index(n, [&](std::size_t i) { x[i] = 0; });
+    result.converged = true;
+    return result;
+  }
+  std::vector<double> r(n), z(n), p(n), q(n);
+  a.apply(x, q);
+  for_each_index(n, [&](std::size_t i) {
+    r[i] = b[i] - q[i];
+    z[i] = inv_diag[i] * r[i];
+    p[i] = z[i];
+  });
+  double rz = dot(r, z);
+  double rnorm = std::sqrt(dot(r, r));
+  const double target = params.tolerance * bnorm;
+  int it = 0;
+  while (rnorm > target && it < params.max_iterations) {
+    a.apply(p, q);
+    const double pq = dot(p, q);
+    if (!(pq > 0)) break;  // A not positive definite along p (or breakdown): stop, report
+    const double alpha = rz / pq;
+    for_each_index(n, [&](std::size_t i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+      z[i] = inv_diag[i] * r[i];
+    });
+    const double rz_next = dot(r, z);
+    const double beta = rz_next / rz;
+    rz = rz_next;
+    for_each_index(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
+    rnorm = std::sqrt(dot(r, r));
+    ++it;
+  }
+  result.iterations = it;
+  result.relative_residual = rnorm / bnorm;
+  result.converged = rnorm <= target;
+  return result;
+}
+
+}  // namespace hexflow::kernels

@@ -1,0 +1,68 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "hexflow/datasets/catalog.h"
+#include "hexflow/engine/self_intersection.h"
+
+namespace hexflow {
+namespace {
+
+using T3 = std::array<Vec3, 3>;
+
+TEST(SelfIntersection, PairCases) {
+  const T3 base = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  // Piercing, separate, parallel planes.
+  EXPECT_TRUE(triangles_intersect(base, {Vec3(0.2, 0.2, -1), Vec3(0.3, 0.2, 1), Vec3(0.2, 0.3, 1)}));
+  EXPECT_FALSE(triangles_intersect(base, {Vec3(2, 2, -1), Vec3(3, 2, 1), Vec3(2, 3, 1)}));
+  EXPECT_FALSE(triangles_intersect(base, {Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0, 1, 1)}));
+  // Coplanar overlap and coplanar disjoint.
+  EXPECT_TRUE(triangles_intersect(base, {Vec3(0.2, 0.2, 0), Vec3(2, 0.2, 0), Vec3(0.2, 2, 0)}));
+  EXPECT_FALSE(triangles_intersect(base, {Vec3(1, 1, 0), Vec3(2, 1, 0), Vec3(1, 2, 0)}));
+  // Shared edge: a proper neighbour, a bent neighbour, and a fold-over.
+  EXPECT_FALSE(triangles_intersect(base, {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)}));
+  EXPECT_FALSE(triangles_intersect(base, {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0.5)}));
+  EXPECT_TRUE(triangles_intersect(base, {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0.1, 0.1, 0)}));
+  // Shared vertex: a fan neighbour, a crossing wing, a coplanar overlapping wedge.
+  EXPECT_FALSE(triangles_intersect(base, {Vec3(0, 0, 0), Vec3(0, 1, 0.2), Vec3(-1, 0, 0)}));
+  EXPECT_TRUE(triangles_intersect(base, {Vec3(0, 0, 0), Vec3(0.5, 0.2, -1), Vec3(0.2, 0.5, 1)}));
+  EXPECT_TRUE(triangles_intersect(base, {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(-1, 2, 0)}));
+  EXPECT_FALSE(triangles_intersect(base, {Vec3(0, 0, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)}));
+}
+
+TEST(SelfIntersection, CatalogModelsAreClean) {
+  for (const auto& m : datasets::catalog()) {
+    const auto s = datasets::make_model(m.name, 0);
+    EXPECT_EQ(find_self_intersections(s.surface).count, 0u) << m.name;
+  }
+}
+
+TEST(SelfIntersection, OverlappingCopiesAreFound) {
+  TriSurface s = datasets::make_model("box", 0.5).surface;
+  const TriSurface b = s;
+  const index_t o = s.num_vertices();
+  for (const Vec3& p : b.points) s.points.push_back(p + Vec3(0.6, 0.3, 0.2));
+  for (Tri t : b.tris) s.tris.push_back({t[0] + o, t[1] + o, t[2] + o});
+  const SelfIntersections si = find_self_intersections(s);
+  EXPECT_GT(si.count, 0u);
+  ASSERT_FALSE(si.examples.empty());
+  EXPECT_LT(si.examples[0].first, o);
+  EXPECT_GE(si.examples[0].second, o);
+  // Far apart copies do not intersect.
+  for (index_t v = o; v < s.num_vertices(); ++v) s.points[v] += Vec3(10, 0, 0);
+  EXPECT_EQ(find_self_intersections(s).count, 0u);
+}
+
+TEST(SelfIntersection, PushedInVertexIsFound) {
+  // Move one vertex of the box's top face far down through the bottom face.
+  TriSurface s = datasets::make_model("box", 0.5).surface;
+  index_t top = kInvalid;
+  for (index_t v = 0; v < s.num_vertices(); ++v)
+    if (s.points[v].z() == 1 && s.points[v].x() == 1 && s.points[v].y() == 0.5) top = v;
+  ASSERT_NE(top, kInvalid);
+  s.points[top].z() = -0.5;
+  EXPECT_GT(find_self_intersections(s).count, 0u);
+}
+
+}  // namespace
+}  // namespace hexflow
