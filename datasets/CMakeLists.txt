@@ -4,6 +4,7 @@ add_library(hexflow_datasets
   src/structured_grid.cpp
   src/orthogonal_solid.cpp
   src/catalog.cpp
+  src/primitives.cpp
 )
 add_library(hexflow::datasets ALIAS hexflow_datasets)
 target_include_directories(hexflow_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

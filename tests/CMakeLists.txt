@@ -16,4 +16,5 @@ endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(kernels)
+add_subdirectory(datasets)
 add_subdirectory(apps)

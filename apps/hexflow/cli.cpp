@@ -34,6 +34,26 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   reg(add_tetrahedralize_command);
   reg(add_gen_command);
 
+  // CLI11 reports a mistyped subcommand as "a subcommand is required": name it instead.
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--threads") {
+      ++i;
+      continue;
+    }
+    if (arg.starts_with("-")) continue;
+    std::string names;
+    bool known = false;
+    for (const auto* sub : app.get_subcommands({})) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == arg;
+    }
+    if (!known) {
+      err << "hexflow: error: unknown subcommand '" << arg << "' (expected one of " << names << ")\n";
+      return 2;
+    }
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

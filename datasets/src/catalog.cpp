@@ -1,6 +1,7 @@
 #include "hexflow/datasets/catalog.h"
 
 #include "hexflow/datasets/orthogonal_solid.h"
+#include "hexflow/datasets/primitives.h"
 #include "hexflow/engine/errors.h"
 
 namespace hexflow::datasets {
@@ -10,6 +11,8 @@ const std::vector<ModelInfo>& catalog() {
       {"box", "box 2 x 1 x 1: the ideal hex mesh is the lattice", 0.25},
       {"lblock", "L-shaped block 2 x 2 x 1 (a 1 x 1 x 1 corner removed): a concave edge", 0.25},
       {"holed_box", "box 3 x 3 x 1 with a 1 x 1 square through hole: genus 1", 0.25},
+      {"cylinder", "cylinder of radius 1 and height 2 (faceted): curved walls, circular sharp edges", 0.2},
+      {"tube", "hollow tube, radii 1 and 0.5, height 2: a curved hole, genus 1", 0.2},
   };
   return models;
 }
@@ -26,8 +29,16 @@ ModelSurface make_model(std::string_view name, double size) {
     throw UsageError("unknown model '" + std::string(name) + "' (catalog: " + names + ")");
   }
   const double h = size > 0 ? size : info->default_size;
-  OrthogonalSolid solid;
   ModelSurface out;
+  if (name == "cylinder" || name == "tube") {
+    const CylinderSpec spec{1, 2, name == "tube" ? 0.5 : 0};
+    out.surface = cylinder_surface(spec, h);
+    const FacetedMeasures m = cylinder_measures(spec, h);
+    out.exact_volume = m.volume;
+    out.exact_area = m.area;
+    return out;
+  }
+  OrthogonalSolid solid;
   if (name == "box") {
     solid = {{0, 2}, {0, 1}, {0, 1}, [](std::size_t, std::size_t, std::size_t) { return true; }};
     out.exact_volume = 2;

@@ -158,6 +158,7 @@ class TextScanner {
   }
   /// Skips past the end of the current line (ignoring what remains on it).
   void skip_line() {
+    if (pos_ == end_) return;  // memchr must not see the null pointer of an empty file
     const void* nl = std::memchr(pos_, '\n', static_cast<std::size_t>(end_ - pos_));
     if (!nl) {
       pos_ = end_;
