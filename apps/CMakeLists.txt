@@ -5,9 +5,11 @@ add_library(hexflow_cli STATIC
   hexflow/cmd_convert.cpp
   hexflow/cmd_tetrahedralize.cpp
   hexflow/cmd_gen.cpp
+  hexflow/cmd_frames.cpp
 )
 target_include_directories(hexflow_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hexflow_cli PUBLIC hexflow::graph hexflow::datasets hexflow::engine CLI11::CLI11 fmt::fmt)
+target_link_libraries(hexflow_cli PUBLIC hexflow::graph hexflow::datasets hexflow::engine CLI11::CLI11 fmt::fmt
+                                         nlohmann_json::nlohmann_json)
 target_compile_definitions(hexflow_cli PRIVATE HEXFLOW_VERSION="${PROJECT_VERSION}")
 hexflow_set_warnings(hexflow_cli)
 

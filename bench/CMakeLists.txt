@@ -6,3 +6,7 @@ hexflow_set_warnings(bm_mesh_core)
 add_executable(hexflow-bench-core runners/core_memory.cpp runners/peak_memory.cpp)
 target_link_libraries(hexflow-bench-core PRIVATE hexflow::datasets hexflow::engine fmt::fmt)
 hexflow_set_warnings(hexflow-bench-core)
+
+add_executable(bm_frame_field micro/bm_frame_field.cpp)
+target_link_libraries(bm_frame_field PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
+hexflow_set_warnings(bm_frame_field)

@@ -1,5 +1,7 @@
 # hexflow_kernels: the stage algorithms. Depends on hexflow_engine; TetGen is private to the adapter.
+include(${CMAKE_CURRENT_SOURCE_DIR}/src/recombine/sources.cmake)
 add_library(hexflow_kernels
+  ${HEXFLOW_RECOMBINE_SOURCES}
   src/tetgen/tetgen_adapter.cpp
   src/tetgen/tetrahedralize.cpp
   src/sparse/csr_assembly.cpp

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build (Release), and run hexflow end to end on the
-# embedded default model. Until the whole pipeline lands this runs its furthest stage: the
-# model is generated, tetrahedralized (the paper's "tet input") and described.
+# embedded default model. Until the whole pipeline lands this runs its furthest stages: the
+# model is generated, tetrahedralized (the paper's "tet input"), described, and its frame field
+# (stage 1) computed.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -12,3 +13,4 @@ hexflow="$root/build/bin/hexflow"
 "$hexflow" gen lblock -o "$out/model.off" --force
 "$hexflow" tetrahedralize "$out/model.off" -o "$out/model.mesh" --force
 "$hexflow" info "$out/model.mesh"
+"$hexflow" frames "$out/model.mesh" -o "$out/frames.vtu" --report "$out/frames.json" --force

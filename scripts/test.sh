@@ -12,7 +12,8 @@ echo "== Release build and tests"
 ctest --test-dir "$root/build" -j "$jobs" --output-on-failure
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
-"$root/scripts/build.sh" "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEXFLOW_BUILD_TESTS=ON \
+"$root/scripts/build.sh" "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+  -DHEXFLOW_BUILD_TESTS=ON \
   -DHEXFLOW_BUILD_BENCH=OFF -DHEXFLOW_SANITIZE="address;undefined"
 export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1

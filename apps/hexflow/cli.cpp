@@ -32,6 +32,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   reg(add_info_command);
   reg(add_convert_command);
   reg(add_tetrahedralize_command);
+  reg(add_frames_command);
   reg(add_gen_command);
 
   // CLI11 reports a mistyped subcommand as "a subcommand is required": name it instead.

@@ -11,19 +11,23 @@ namespace hexflow::graph {
 
 std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
   if (mesh.tets.empty()) throw InputError(file, {}, "the mesh has no tetrahedra");
-  const TetOrientation o = classify_tets(mesh);
+  TetOrientation o = classify_tets(mesh);
   if (o.degenerate)
     throw InputError(file, FileLocation::item("tetrahedron", o.first_degenerate),
                      "degenerate (flat or repeated-vertex) tetrahedron; " + std::to_string(o.degenerate) +
                          " in all");
+  // The majority orientation is the file's convention: a mesh written with the opposite
+  // convention is reoriented; tets disagreeing with the majority are inverted.
   std::size_t flipped = 0;
-  if (o.inverted == mesh.tets.size()) {
-    // A whole mesh with the opposite convention is a convention, not an error.
-    flipped = orient_tets_positive(mesh);
-  } else if (o.inverted) {
-    throw InputError(file, FileLocation::item("tetrahedron", o.first_inverted),
-                     "inverted tetrahedron among positive ones; " + std::to_string(o.inverted) + " in all");
+  if (o.inverted > o.positive) {
+    for (Tet& t : mesh.tets) std::swap(t[2], t[3]);
+    flipped = mesh.tets.size();
+    o = classify_tets(mesh);
   }
+  if (o.inverted)
+    throw InputError(file, FileLocation::item("tetrahedron", o.first_inverted),
+                     "inverted tetrahedron (orientation opposite to the rest of the mesh); " +
+                         std::to_string(o.inverted) + " in all");
   const TetAdjacency adj = build_tet_adjacency(mesh);
   if (adj.num_nonmanifold_facets)
     throw InputError(file, {}, std::to_string(adj.num_nonmanifold_facets) +

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "hexflow/cli.h"
@@ -152,6 +153,67 @@ TEST_F(Cli, TetrahedralizeRejectsEmptySurface) {
   const CliRun r = run({"tetrahedralize", path("empty.off"), "-o", path("e.mesh")});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("empty.off"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, FramesWritesTheFieldAndAReport) {
+  CliRun r = run({"frames", write_box_off(), "-o", path("f.vtu"), "--report", path("f.json"), "--size", "0.3"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::VolumeFile f = io::read_vtu(path("f.vtu"));
+  EXPECT_GT(f.mesh.tets.size(), 0u);
+  const std::string vtu = test::read_file(path("f.vtu"));
+  for (const char* name : {"axis0", "axis1", "axis2", "size", "kind", "ff_singular"})
+    EXPECT_NE(vtu.find(std::string("Name=\"") + name + "\""), std::string::npos) << name;
+  const auto j = nlohmann::json::parse(test::read_file(path("f.json")));
+  EXPECT_EQ(j["input"]["tets"].get<std::size_t>(), f.mesh.tets.size());
+  EXPECT_EQ(j["input"]["vertices"].get<std::size_t>(), f.mesh.points.size());
+  EXPECT_EQ(j["frame_field"]["singular_tets"].get<std::size_t>(), 0u);  // a box has none
+  EXPECT_LE(j["frame_field"]["energy_final"].get<double>(), j["frame_field"]["energy_initial"].get<double>());
+  EXPECT_GE(j["timings_s"]["total"].get<double>(), j["timings_s"]["frame_field"].get<double>());
+}
+
+TEST_F(Cli, FramesSizeFieldErrors) {
+  const std::string mesh = write_grid_mesh();
+  EXPECT_EQ(run({"frames", mesh, "-o", path("a.vtu"), "--size-field", "linear:x:0.5:1"}).code, 0);
+  expect_one_line_error(run({"frames", mesh, "-o", path("b.vtu"), "--size-field", "linear:w:1:2"}), 2, "linear");
+  test::write_file(dir / "sizes.txt", "1\n2\nnan\n");
+  expect_one_line_error(run({"frames", mesh, "-o", path("c.vtu"), "--size-field", path("sizes.txt")}), 1,
+                        "sizes.txt: line 3");
+  test::write_file(dir / "short.txt", "1 2 3\n");
+  expect_one_line_error(run({"frames", mesh, "-o", path("d.vtu"), "--size-field", path("short.txt")}), 1,
+                        "3 sizes for 27 vertices");
+  expect_one_line_error(run({"frames", mesh, "-o", path("e.mesh")}), 2, ".vtu");
+}
+
+TEST_F(Cli, PipelineInputsAreValidated) {
+  // Empty mesh.
+  test::write_file(dir / "empty.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n0\nEnd\n");
+  expect_one_line_error(run({"frames", path("empty.mesh"), "-o", path("x.vtu")}), 1, "no tetrahedra");
+  // A mesh whose tets are all inverted is a convention and gets reoriented ...
+  TetMesh m = datasets::make_structured_grid(2, 2, 2);
+  for (Tet& t : m.tets) std::swap(t[0], t[1]);
+  io::write_medit(dir / "neg.mesh", to_hexdom(m), {});
+  EXPECT_EQ(run({"frames", path("neg.mesh"), "-o", path("neg.vtu")}).code, 0);
+  // ... but one inverted tet among positive ones is an error naming it.
+  std::swap(m.tets[0][0], m.tets[0][1]);
+  for (std::size_t t = 0; t < 9; ++t) std::swap(m.tets[t][0], m.tets[t][1]);
+  io::write_medit(dir / "mixed.mesh", to_hexdom(m), {});
+  expect_one_line_error(run({"frames", path("mixed.mesh"), "-o", path("m.vtu")}), 1, "tetrahedron 1");
+  // Degenerate tet.
+  TetMesh d = datasets::make_structured_grid(2, 2, 2);
+  d.tets[4][3] = d.tets[4][2];
+  io::write_medit(dir / "deg.mesh", to_hexdom(d), {});
+  expect_one_line_error(run({"frames", path("deg.mesh"), "-o", path("d.vtu")}), 1, "tetrahedron 4");
+  // Overlapping (duplicated) tets.
+  TetMesh o = datasets::make_structured_grid(2, 2, 2);
+  o.tets.push_back(o.tets[20]);
+  io::write_medit(dir / "dup.mesh", to_hexdom(o), {});
+  expect_one_line_error(run({"frames", path("dup.mesh"), "-o", path("o.vtu")}), 1, "three or more");
+  // A truncated file names its line.
+  test::write_file(dir / "cut.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n");
+  expect_one_line_error(run({"info", path("cut.mesh")}), 1, "cut.mesh");
+  // NaN coordinates name the line.
+  test::write_file(dir / "nan.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n1\nnan 0 0 0\nEnd\n");
+  expect_one_line_error(run({"info", path("nan.mesh")}), 1, "line 5");
 }
 
 TEST_F(Cli, GenListsAndWritesModels) {

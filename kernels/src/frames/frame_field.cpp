@@ -171,21 +171,21 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
   FrameOperator op(lap, normal_unknowns, u0, u8, w2);
   std::vector<double> x(nu * kB, 0.0), rhs(nu * kB);
 
-  auto solve = [&](double mu) {
+  auto solve = [&](double mu, double tolerance) {
     op.set_shift(mu);
     const std::vector<double> inv = op.inverse_diagonal();
-    const PcgResult r = solve_pcg(op, inv, rhs, x, {p.cg_tolerance, 20000});
+    const PcgResult r = solve_pcg(op, inv, rhs, x, {tolerance, 20000});
     res.cg_iterations += r.iterations;
     res.cg_residual = r.relative_residual;
   };
   // Projection of the solution onto valid frames; the previous frame seeds the search.
-  auto project = [&](std::vector<Mat3>& out, std::vector<SH9>& qout) {
+  auto project = [&](std::vector<Mat3>& out, std::vector<SH9>& qout, bool warm) {
     for_each(nu, 64, [&](std::size_t u) {
       const VertId v = vertex_of[u];
       const SH9 t = Eigen::Map<const SH9>(&x[u * kB]);
       if (t.norm() > 1e-12) {
         out[v] = bf.kind[v] == FrameVertexKind::Normal ? sh4_project_with_normal(t, bf.normal[v])
-                                                       : sh4_project(t, &rot[v]);
+                                                       : sh4_project(t, warm ? &rot[v] : nullptr);
       }
       qout[v] = sh4_of_frame(out[v]);
     });
@@ -198,8 +198,8 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
 
   // Initialization: the relaxed linear problem, then projection.
   rhs = rhs_fixed;
-  if (nu) solve(0.0);
-  project(rot, q);
+  if (nu) solve(0.0, p.cg_tolerance);
+  project(rot, q, false);
   res.energy_initial = res.energy_final = energy_of(q);
 
   // Rounds: a short implicit diffusion of the projected field, then projection again.
@@ -216,9 +216,9 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
         x[u * kB + c] = qi[c];
       }
     });
-    solve(mu);
+    solve(mu, p.round_cg_tolerance);
     trial_rot = rot;
-    project(trial_rot, trial_q);
+    project(trial_rot, trial_q, true);
     const double e = energy_of(trial_q);
     if (!(e < res.energy_final)) break;
     const double gain = (res.energy_final - e) / res.energy_final;

@@ -10,6 +10,10 @@ namespace hexflow::kernels {
 namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr int kSamples = 30;
+// Exponents (i, j, k) of the quartic monomials and their multinomial coefficients 4!/(i!j!k!).
+constexpr int kMonomials[15][3] = {{4, 0, 0}, {3, 1, 0}, {3, 0, 1}, {2, 2, 0}, {2, 1, 1}, {2, 0, 2}, {1, 3, 0}, {1, 2, 1},
+                                   {1, 1, 2}, {1, 0, 3}, {0, 4, 0}, {0, 3, 1}, {0, 2, 2}, {0, 1, 3}, {0, 0, 4}};
+constexpr double kMultinomial[15] = {1, 4, 4, 6, 12, 6, 4, 12, 12, 4, 1, 4, 6, 4, 1};
 
 // Fixed generic directions (a Fibonacci sphere) and the pseudo-inverses of the basis sampled
 // there: 9 functions for pure degree-4 data, 10 (with the constant) for f_Q which has one.
@@ -18,6 +22,9 @@ struct Sampling {
   Eigen::Matrix<double, 9, kSamples> pinv9;
   Eigen::Matrix<double, 9, kSamples> pinv10_deg4;  // rows 1..9 of the 10-function fit
   double ref_norm = 1;                              // |degree-4 part of x^4+y^4+z^4|
+  // q(Q) from the 15 coefficients of the quartic form sum_a (Q_a . v)^4 (monomials
+  // x^i y^j z^k, i+j+k = 4, in kMonomials order): exact and 4x cheaper than sampling.
+  Eigen::Matrix<double, 9, 15> quartic_to_sh;
 
   Sampling() {
     const double golden = kPi * (3 - std::sqrt(5.0));
@@ -37,6 +44,12 @@ struct Sampling {
     Eigen::Matrix<double, kSamples, 1> f;
     for (int n = 0; n < kSamples; ++n) f(n) = dirs[n].array().pow(4).sum();
     ref_norm = (pinv10_deg4 * f).norm();
+    Eigen::Matrix<double, kSamples, 15> mono;
+    for (int n = 0; n < kSamples; ++n)
+      for (int m = 0; m < 15; ++m)
+        mono(n, m) = std::pow(dirs[n].x(), kMonomials[m][0]) * std::pow(dirs[n].y(), kMonomials[m][1]) *
+                     std::pow(dirs[n].z(), kMonomials[m][2]);
+    quartic_to_sh = pinv10_deg4 * mono / ref_norm;
   }
 };
 
@@ -70,13 +83,15 @@ SH9 sh4_reference() {
 }
 
 SH9 sh4_of_frame(const Mat3& q) {
-  const Sampling& s = sampling();
-  Eigen::Matrix<double, kSamples, 1> f;
-  for (int n = 0; n < kSamples; ++n) {
-    const Vec3 c = q.transpose() * s.dirs[n];  // the three (Q_a . v)
-    f(n) = c.array().square().square().sum();
+  Eigen::Matrix<double, 15, 1> c = Eigen::Matrix<double, 15, 1>::Zero();
+  for (int a = 0; a < 3; ++a) {
+    const double x = q(0, a), y = q(1, a), z = q(2, a);
+    const double px[5] = {1, x, x * x, x * x * x, x * x * x * x}, py[5] = {1, y, y * y, y * y * y, y * y * y * y},
+                 pz[5] = {1, z, z * z, z * z * z, z * z * z * z};
+    for (int m = 0; m < 15; ++m)
+      c[m] += kMultinomial[m] * px[kMonomials[m][0]] * py[kMonomials[m][1]] * pz[kMonomials[m][2]];
   }
-  return s.pinv10_deg4 * f / s.ref_norm;
+  return sampling().quartic_to_sh * c;
 }
 
 SH9 sh4_rotate(const Mat3& r, const SH9& t) {
@@ -137,8 +152,11 @@ Mat3 sh4_project(const SH9& t_in, const Mat3* seed, ProjectionStats* stats) {
       best = r;
     }
   };
-  for (const Mat3& s : seeds) consider(s);
+  // A given seed (the previous frame of an iteration) is trusted alone: the fixed seeds only
+  // matter for a cold start.
   if (seed) consider(*seed);
+  else
+    for (const Mat3& s : seeds) consider(s);
 
   // Gauss-Newton: J^T J = (20/3) I for the tangents of any valid frame vector.
   Mat3 r = best;

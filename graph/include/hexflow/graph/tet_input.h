@@ -18,7 +18,7 @@ struct TetInput {
   std::size_t surface_triangles = 0;
   double target_edge = 0;        ///< TetGen's target edge (surface inputs)
   std::size_t steiner_points = 0;
-  std::size_t flipped_tets = 0;  ///< tets of a uniformly negative mesh that were reoriented
+  std::size_t flipped_tets = 0;  ///< tets of a negatively oriented mesh that were reoriented
   double seconds = 0;            ///< wall time of reading + tetrahedralizing
 };
 
@@ -27,8 +27,9 @@ struct TetInput {
 /// orientations or non-manifold facets; GeometryError for surfaces that bound no solid.
 TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions& options);
 
-/// Checks a tet mesh read from `file` (same rules as load_tet_input) and reorients a mesh whose
-/// tets are all negative; returns the number of tets flipped.
+/// Checks a tet mesh read from `file` (same rules as load_tet_input). The majority orientation
+/// is taken as the file's convention: a mostly negative mesh is reoriented (returns the number
+/// of tets flipped), and tets against the majority are an error naming the first one.
 std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file);
 
 }  // namespace hexflow::graph

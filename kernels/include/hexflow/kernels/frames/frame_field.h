@@ -20,7 +20,9 @@ struct FrameFieldParams {
   double feature_cos = 0.7;         ///< |cos| making a frame axis follow a face normal (§1.2)
   int max_rounds = 20;              ///< diffusion + projection rounds after initialization
   double min_relative_gain = 1e-4;  ///< stop when a round lowers the energy by less than this
-  double cg_tolerance = 1e-8;       ///< relative residual of every linear solve
+  double cg_tolerance = 1e-8;       ///< relative residual of the initial solve
+  double round_cg_tolerance = 1e-5; ///< relative residual of the solves of the rounds (followed
+                                    ///< by a projection, they need less)
 };
 
 enum class FrameVertexKind : std::uint8_t {

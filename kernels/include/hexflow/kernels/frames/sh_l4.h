@@ -34,8 +34,8 @@ struct ProjectionStats {
   bool converged = true;
 };
 
-/// The frame R maximizing <t / |t|, q(R)>: best of fixed seeds (and `seed` when given), then
-/// Gauss-Newton on SO(3). Deterministic. t must be nonzero.
+/// The frame R maximizing <t / |t|, q(R)>: Gauss-Newton on SO(3) from `seed` when given (a
+/// warm start), else from the best of five fixed seeds. Deterministic. t must be nonzero.
 Mat3 sh4_project(const SH9& t, const Mat3* seed = nullptr, ProjectionStats* stats = nullptr);
 /// The frame with one axis exactly n (unit) closest to t: closed form, Q = R_n Rz(theta).
 Mat3 sh4_project_with_normal(const SH9& t, const Vec3& n);

@@ -1,0 +1,97 @@
+/// Tet-to-hex recombination (paper Sec. 3.2): labelled template matching in parallel, quality and
+/// compatibility of the candidates, and the greedy selection of Algorithm 2, exact in parallel.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "hexflow/engine/hexdom_mesh.h"
+#include "hexflow/engine/tet_adjacency.h"
+#include "hexflow/engine/tet_mesh.h"
+
+namespace hexflow::kernels {
+
+struct RecombineParams {
+  bool hexes = true;
+  bool prisms = true;
+  bool pyramids = true;
+  /// Early rejection: a candidate whose quad corner angles deviate from 90 degrees by more than
+  /// this is dropped while it is matched (docs Sec. 9.1).
+  double max_angle_deviation_deg = 60.0;
+  /// Hexes whose scaled Jacobian (9-point Verdict variant) is not above this are dropped. 0.2 is
+  /// an FEM validity floor; it also drops the genuine but folded 5-tet "hex" that the central-tet
+  /// template finds around the interior sliver of a 7-tet decomposition (docs Sec. 8.3).
+  double min_scaled_jacobian = 0.2;
+  bool merge_slivers = true;  ///< absorb flat tets glued on quad faces (MergeSlivers)
+};
+
+/// A recognized primitive. Memory: about 104 B.
+struct Candidate {
+  std::array<index_t, 8> corners{};  ///< VTK order, positively oriented; kInvalid past the cell's size
+  std::array<index_t, 7> tets{};     ///< the matched tets, sorted, kInvalid-padded (the canonical form)
+  std::array<index_t, 6> slivers{};  ///< per quad face, a flat tet glued on both halves, or kInvalid
+  double error = 0;                  ///< E(H) = the paper's Q(H): 0 for a perfect cell, smaller is better
+  CellType type = CellType::Hex;
+  std::uint8_t num_tets = 0;
+  std::uint8_t template_id = 0;      ///< index into templates(type)
+  /// Per quad face: bit 0 when diagonal v0-v2 is a mesh edge of this candidate, bit 1 for v1-v3
+  /// (both when a face sliver carries the two).
+  std::array<std::uint8_t, 6> diagonals{};
+};
+
+/// Number of vertices and quad faces of a candidate's cell type.
+int num_corners(CellType type);
+int num_quads(CellType type);
+
+/// The total order of Algorithm 2: hexes before prisms before pyramids, then smaller error
+/// first (best shaped first: the paper's "decreasing Q" read as a quality, here an error), then
+/// the sorted tet tuple, which makes it strict.
+bool precedes(const Candidate& a, const Candidate& b);
+
+/// Every primitive of `mesh`, each once, validated and sorted by precedes(). Deterministic at
+/// any thread count. Precondition: positively oriented tets; `adj` built from `mesh`.
+std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params);
+
+/// C(H1, H2) of paper Sec. 3.2.4, all four rules (docs Sec. 9.2). Face slivers are optional
+/// members: two candidates sharing only a face sliver stay compatible.
+bool incompatible(const Candidate& a, const Candidate& b);
+
+/// Algorithm 2, one candidate after the other (the reference). `sorted` must be ordered by
+/// precedes(); returns one flag per candidate.
+std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<const Candidate> sorted);
+
+/// The same selection computed in parallel with per-vertex reservations (docs Sec. 9.4 variant B):
+/// a candidate is decided only once every preceding candidate sharing a vertex is decided, so the
+/// result equals select_sequential at any thread count.
+std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted);
+
+struct RecombineStats {
+  std::array<std::size_t, 4> cells{};       ///< indexed by CellType
+  std::array<std::size_t, 4> candidates{};  ///< matched candidates by CellType
+  double hnbr = 0;                          ///< hexes / all cells
+  double hvol = 0;                          ///< hex volume / total volume (hex volume = its tets')
+  /// Scaled Jacobian of the hexes, Verdict's 9-point variant (8 corners + centre), in [-1, 1].
+  double sj_mean = 0, sj_stddev = 0, sj_min = 0;
+  std::vector<std::size_t> hex_template_use;  ///< selected hexes per templates(Hex) class
+  std::array<std::size_t, 7> hex_slivers{};   ///< selected hexes by number of merged face slivers
+  std::size_t merged_slivers = 0;
+};
+
+struct RecombineResult {
+  HexDomMesh mesh;  ///< the input points, the selected cells, then the remaining tets
+  RecombineStats stats;
+};
+
+/// Builds the hex-dominant mesh from the selected candidates; gives each face sliver to the first
+/// (by precedes) selected candidate that lists it.
+RecombineResult assemble_hexdom(const TetMesh& mesh, std::span<const Candidate> sorted,
+                                std::span<const std::uint8_t> selected);
+
+/// Scaled Jacobian of a hex (Verdict hex_scaled_jacobian: min over the 8 corners and the centre).
+double hex_scaled_jacobian(std::span<const Vec3> points, const std::array<index_t, 8>& hex);
+
+/// match_candidates + select_parallel + assemble_hexdom.
+RecombineResult recombine(const TetMesh& mesh, const RecombineParams& params);
+
+}  // namespace hexflow::kernels

@@ -1,0 +1,257 @@
+// Labelled template matching (docs Sec. 8.4): from every tet, for every template and each of the
+// 24 ways to label the tet with the root's corners, walk the template's arcs through facet
+// adjacency while extending an injective corner map; then validate, merge face slivers, score.
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <numbers>
+
+#include "detail/quality.h"
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/parallel.h"
+#include "hexflow/kernels/recombine/recombine.h"
+#include "hexflow/kernels/recombine/templates.h"
+
+namespace hexflow::kernels {
+
+namespace {
+
+constexpr std::size_t kMatchGrain = 1024;  // tets per chunk; chunk results are merged in chunk order
+
+constexpr auto kPerm4 = [] {
+  std::array<std::array<std::uint8_t, 4>, 24> p{};
+  std::array<std::uint8_t, 4> a = {0, 1, 2, 3};
+  for (int i = 0; i < 24; ++i) {
+    p[static_cast<std::size_t>(i)] = a;
+    std::next_permutation(a.begin(), a.end());
+  }
+  return p;
+}();
+
+// A reflection of each cell (a symmetry of negative determinant), to turn a mirrored match into
+// a positively oriented corner order.
+constexpr std::uint8_t kMirrorHex[8] = {1, 0, 3, 2, 5, 4, 7, 6};
+constexpr std::uint8_t kMirrorPrism[8] = {0, 2, 1, 3, 5, 4, 6, 7};
+constexpr std::uint8_t kMirrorPyramid[8] = {0, 3, 2, 1, 4, 5, 6, 7};
+
+int local_index(const Tet& t, index_t v) {
+  for (int k = 0; k < 4; ++k)
+    if (t[static_cast<std::size_t>(k)] == v) return k;
+  return -1;
+}
+
+struct Matcher {
+  const TetMesh& mesh;
+  const TetAdjacency& adj;
+  const RecombineParams& params;
+  double max_dev;  // radians
+
+  // The tet across facet `lf` of `t`, or kInvalid on the border or a non-manifold facet.
+  TetId across(TetId t, int lf, index_t* apex) const {
+    const FacetId f = adj.opposite[facet_of(t, static_cast<unsigned>(lf))];
+    if (f == kBorder || f == kNonManifold) return kInvalid;
+    const TetId n = tet_of(f);
+    *apex = mesh.tets[n][local_of(f)];
+    return n;
+  }
+
+  void from_root(const Template& tp, std::uint8_t tid, TetId root, std::vector<Candidate>& out) const {
+    const Tet& rt = mesh.tets[root];
+    const std::size_t n = tp.rep.tets.size();
+    const int nc = num_corners(tp.type);
+    for (const auto& perm : kPerm4) {
+      std::array<index_t, 8> phi;
+      phi.fill(kInvalid);
+      std::array<TetId, 7> node{};
+      node[0] = root;
+      for (int k = 0; k < 4; ++k) phi[tp.rep.tets[0][static_cast<std::size_t>(k)]] = rt[perm[static_cast<std::size_t>(k)]];
+      std::uint32_t glued = 0;  // bitfield over node facets 4*i+lf: set when the facet is inside H
+      bool ok = true;
+      for (const WalkStep& s : tp.steps) {
+        const TetId a = node[s.from];
+        const int lf = local_index(mesh.tets[a], phi[s.opposite]);
+        index_t apex = kInvalid;
+        const TetId b = lf < 0 ? kInvalid : across(a, lf, &apex);
+        if (b == kInvalid) { ok = false; break; }
+        if (s.tree) {
+          if (std::find(node.begin(), node.begin() + s.to, b) != node.begin() + s.to) { ok = false; break; }
+          if (phi[s.apex] == kInvalid) {
+            // Injectivity: a new label must reach a vertex not yet in the image of phi.
+            if (std::find(phi.begin(), phi.end(), apex) != phi.end()) { ok = false; break; }
+            phi[s.apex] = apex;
+          } else if (phi[s.apex] != apex) { ok = false; break; }
+          node[s.to] = b;
+        } else if (node[s.to] != b) { ok = false; break; }
+        glued |= 1u << (4 * s.from + lf);
+        glued |= 1u << (4 * s.to + local_index(mesh.tets[b], phi[s.apex]));
+      }
+      if (!ok) continue;
+      // Every template arc is a glued facet pair, so H's free facets are exactly the boundary
+      // triangles of the reference cell: 12 for the hex, 8 for the prism, 6 for the pyramid.
+      const std::uint32_t all = (1u << (4 * n)) - 1;  // n <= 7 tets: 28 bits
+      const int free_facets = std::popcount(all & ~glued);
+      if (free_facets != static_cast<int>(4 * n - 2 * tp.steps.size())) continue;
+      Candidate c;
+      if (finish(tp, tid, phi, node, nc, c)) out.push_back(c);
+    }
+  }
+
+  bool finish(const Template& tp, std::uint8_t tid, const std::array<index_t, 8>& phi,
+              const std::array<TetId, 7>& node, int nc, Candidate& c) const {
+    const auto& P = mesh.points;
+    const std::size_t n = tp.rep.tets.size();
+    // Orientation: the regular template tets must all keep, or all flip, their ideal sign.
+    int sign = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (tp.flat[i]) continue;
+      const LabelTet& t = tp.rep.tets[i];
+      const int s = orient3d(P[phi[t[0]]], P[phi[t[1]]], P[phi[t[2]]], P[phi[t[3]]]);
+      if (s == 0 || (sign != 0 && s != sign)) return false;
+      sign = s;
+    }
+    const std::uint8_t* mirror = tp.type == CellType::Hex ? kMirrorHex : tp.type == CellType::Prism ? kMirrorPrism : kMirrorPyramid;
+    c.corners.fill(kInvalid);
+    std::array<std::uint8_t, 8> label{};  // final corner k = phi[label[k]]
+    for (int k = 0; k < nc; ++k) {
+      label[static_cast<std::size_t>(k)] = sign > 0 ? static_cast<std::uint8_t>(k) : mirror[k];
+      c.corners[static_cast<std::size_t>(k)] = phi[label[static_cast<std::size_t>(k)]];
+    }
+    // With an injective phi the tets' free facets are exactly the cell's boundary triangles; what
+    // is left to check is the geometry: the corner order must enclose a positive volume close to
+    // the tets' (a folded or badly warped cell fails this, the ideal-sign test above may not).
+    double vol_tets = 0;
+    for (std::size_t i = 0; i < n; ++i) vol_tets += mesh.volume(node[i]);
+    const double vol_cell = cell_volume(tp.type, P, std::span<const index_t>(c.corners.data(), static_cast<std::size_t>(nc)));
+    const double scale = std::abs(vol_tets) + std::abs(vol_cell);
+    if (!(vol_tets > 0) || std::abs(vol_tets - vol_cell) > 0.05 * scale) return false;
+    c.type = tp.type;
+    c.template_id = tid;
+    c.num_tets = static_cast<std::uint8_t>(n);
+    c.tets.fill(kInvalid);
+    std::copy(node.begin(), node.begin() + static_cast<std::ptrdiff_t>(n), c.tets.begin());
+    std::sort(c.tets.begin(), c.tets.begin() + static_cast<std::ptrdiff_t>(n));
+    c.slivers.fill(kInvalid);
+    c.diagonals.fill(0);
+    c.error = 0;
+    const auto qf = quad_faces(tp.type);
+    for (std::size_t q = 0; q < qf.size(); ++q) {
+      const auto& v = qf[q];
+      std::array<index_t, 4> w{};
+      for (int k = 0; k < 4; ++k) w[static_cast<std::size_t>(k)] = c.corners[v[static_cast<std::size_t>(k)]];
+      if (detail::max_corner_deviation(P[w[0]], P[w[1]], P[w[2]], P[w[3]]) > max_dev) return false;
+      // The template face that this final face is (the mirror permutes faces).
+      std::size_t tq = qf.size();
+      int tdiag = 0;
+      for (std::size_t r = 0; r < qf.size(); ++r) {
+        int hits = 0;
+        for (int k = 0; k < 4; ++k)
+          for (int j = 0; j < 4; ++j) hits += label[v[static_cast<std::size_t>(k)]] == qf[r][static_cast<std::size_t>(j)] ? 1 : 0;
+        if (hits == 4) tq = r;
+      }
+      HEXFLOW_ASSERT(tq < qf.size());
+      {
+        const auto& u = qf[tq];
+        const std::uint8_t d0 = tp.rep.diagonal[tq] == 0 ? u[0] : u[1];
+        // Is the template's diagonal, seen in the final face, v0-v2 or v1-v3?
+        tdiag = (label[v[0]] == d0 || label[v[2]] == d0) ? 0 : 1;
+      }
+      c.diagonals[q] = static_cast<std::uint8_t>(1u << tdiag);
+      int final_diag = tdiag;
+      if (params.merge_slivers) {
+        // MergeSlivers: one tet outside H glued on both halves, spanning exactly the 4 corners.
+        std::array<TetId, 2> outside{};
+        for (int h = 0; h < 2; ++h) {
+          const QuadHalf& half = tp.quads[tq][static_cast<std::size_t>(h)];
+          index_t apex = kInvalid;
+          outside[static_cast<std::size_t>(h)] = across(node[half.node], local_index(mesh.tets[node[half.node]], phi[half.opposite]), &apex);
+        }
+        const TetId s = outside[0];
+        if (s != kInvalid && s == outside[1]) {
+          const Tet& st = mesh.tets[s];
+          const bool spans = std::all_of(st.begin(), st.end(), [&](index_t x) { return std::find(w.begin(), w.end(), x) != w.end(); });
+          if (spans) {
+            c.slivers[q] = s;
+            c.diagonals[q] = 3;
+            final_diag = 1 - tdiag;  // once merged, the face shows the sliver's other diagonal
+          }
+        }
+      }
+      c.error += detail::quad_error(P[w[0]], P[w[1]], P[w[2]], P[w[3]], final_diag);
+    }
+    if (tp.type == CellType::Hex && !(hex_scaled_jacobian(P, c.corners) > params.min_scaled_jacobian)) return false;
+    return true;
+  }
+};
+
+bool same_primitive(const Candidate& a, const Candidate& b) { return a.type == b.type && a.tets == b.tets; }
+
+// Sorting key of deduplication: the primitive, then the best of its labellings.
+bool dedup_less(const Candidate& a, const Candidate& b) {
+  if (a.type != b.type) return a.type < b.type;
+  if (a.tets != b.tets) return a.tets < b.tets;
+  if (a.error != b.error) return a.error < b.error;
+  return a.corners < b.corners;
+}
+
+}  // namespace
+
+int num_corners(CellType type) { return cell_info(type).num_vertices; }
+int num_quads(CellType type) { return static_cast<int>(quad_faces(type).size()); }
+
+bool precedes(const Candidate& a, const Candidate& b) {
+  // Type order hex < prism < pyramid (CellType numbers them 1, 2, 3). Then the error ascending:
+  // Q(H) sums squared deviations, so the best-shaped candidate has the smallest value and must
+  // be taken first. The tet tuple breaks ties, so this is a strict total order.
+  if (a.type != b.type) return a.type < b.type;
+  if (a.error != b.error) return a.error < b.error;
+  return a.tets < b.tets;
+}
+
+std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params) {
+  HEXFLOW_ASSERT(adj.opposite.size() == 4 * mesh.tets.size());
+  const Matcher m{mesh, adj, params, params.max_angle_deviation_deg * std::numbers::pi / 180.0};
+  std::vector<std::pair<std::uint8_t, const Template*>> active;  // (template id, template)
+  auto enable = [&](CellType t, bool on) {
+    if (!on) return;
+    const auto& ts = templates(t);
+    for (std::size_t i = 0; i < ts.size(); ++i) active.push_back({static_cast<std::uint8_t>(i), &ts[i]});
+  };
+  enable(CellType::Hex, params.hexes);
+  enable(CellType::Prism, params.prisms);
+  enable(CellType::Pyramid, params.pyramids);
+  const std::size_t nt = mesh.tets.size();
+  const std::size_t chunks = (nt + kMatchGrain - 1) / kMatchGrain;
+  std::vector<std::vector<Candidate>> per_chunk(chunks);
+  oneapi::tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ci) {
+    std::vector<Candidate>& out = per_chunk[ci];
+    std::vector<Candidate> local;
+    const std::size_t end = std::min(nt, (ci + 1) * kMatchGrain);
+    for (std::size_t t = ci * kMatchGrain; t < end; ++t) {
+      local.clear();
+      for (const auto& [tid, tp] : active) m.from_root(*tp, tid, static_cast<TetId>(t), local);
+      // A primitive is found once per root automorphism: keep one copy per root already here.
+      std::sort(local.begin(), local.end(), dedup_less);
+      local.erase(std::unique(local.begin(), local.end(), same_primitive), local.end());
+      out.insert(out.end(), local.begin(), local.end());
+    }
+  });
+  std::size_t total = 0;
+  for (const auto& v : per_chunk) total += v.size();
+  std::vector<Candidate> all;
+  all.reserve(total);
+  for (auto& v : per_chunk) {
+    all.insert(all.end(), v.begin(), v.end());
+    std::vector<Candidate>().swap(v);
+  }
+  // Each primitive is found from its root tet only, but a root may play that part in several
+  // ways: the total key (type, tets, error, corners) keeps the same copy whatever the schedule.
+  oneapi::tbb::parallel_sort(all.begin(), all.end(), dedup_less);
+  all.erase(std::unique(all.begin(), all.end(), same_primitive), all.end());
+  oneapi::tbb::parallel_sort(all.begin(), all.end(), precedes);
+  return all;
+}
+
+}  // namespace hexflow::kernels
