@@ -3,6 +3,7 @@ add_library(hexflow_graph
   src/tet_input.cpp
   src/size_field.cpp
   src/frames_stage.cpp
+  src/recombine_stage.cpp
 )
 add_library(hexflow::graph ALIAS hexflow_graph)
 target_include_directories(hexflow_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

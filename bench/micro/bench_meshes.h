@@ -17,8 +17,9 @@ inline const TetMesh& catalog_tet_mesh(const std::string& model, std::int64_t te
   auto it = cache.find(key);
   if (it == cache.end()) {
     const double volume = datasets::make_model(model, 0).exact_volume;
-    // A regular tet of edge h has volume h^3 / (6 sqrt 2); quality refinement adds ~30%.
-    const double h = std::cbrt(1.3 * volume * 6 * std::sqrt(2.0) / double(tets));
+    // A regular tet of edge h has volume h^3 / (6 sqrt 2); TetGen's quality refinement and the
+    // boundary grading about double the count (measured on the cylinder).
+    const double h = std::cbrt(2.6 * volume * 6 * std::sqrt(2.0) / double(tets));
     kernels::TetrahedralizeParams p;
     p.target_edge = h;
     it = cache.emplace(key, kernels::tetrahedralize_surface(datasets::make_model(model, h).surface, p).mesh).first;

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <numeric>
 #include <random>
 #include <set>
@@ -64,10 +63,6 @@ TEST_P(SingleCell, EveryTemplateInEverySymmetryIsOneCellWithTheRightCorners) {
       std::array<std::uint8_t, 8> label_of_id{};
       for (std::size_t l = 0; l < nc; ++l) label_of_id[shuffle[l]] = static_cast<std::uint8_t>(l);
       const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), only(type));
-      for (const auto& x : cands)
-        if (cands.size() != 1)
-          std::printf("tmpl %d ntets %d err %g sj %g\n", x.template_id, x.num_tets, x.error,
-                      type == CellType::Hex ? kernels::hex_scaled_jacobian(mesh.points, x.corners) : 0.0);
       ASSERT_EQ(cands.size(), 1u) << kernels::templates(type)[ti].name;
       const Candidate& c = cands[0];
       EXPECT_EQ(c.type, type);

@@ -1,1 +1,192 @@
-// placeholder
+// Compatibility rules (paper Sec. 3.2.4) and the greedy selection: parallel == sequential.
+#include <gtest/gtest.h>
+#include <oneapi/tbb/global_control.h>
+
+#include <algorithm>
+#include <random>
+
+#include "grid_generator.h"
+#include "hexflow/datasets/structured_grid.h"
+#include "hexflow/engine/tet_adjacency.h"
+#include "hexflow/kernels/recombine/recombine.h"
+
+namespace hexflow {
+namespace {
+
+using kernels::Candidate;
+using kernels::incompatible;
+
+// A synthetic hex: only ids matter to C. Tets are fresh ids so that rule 1 never fires by accident.
+Candidate hex(std::array<index_t, 8> corners, index_t first_tet, std::uint8_t diag = 1) {
+  Candidate c;
+  c.type = CellType::Hex;
+  c.corners = corners;
+  c.num_tets = 5;
+  c.tets.fill(kInvalid);
+  c.slivers.fill(kInvalid);
+  for (index_t k = 0; k < 5; ++k) c.tets[k] = first_tet + k;
+  c.diagonals.fill(diag);
+  return c;
+}
+
+const Candidate kUnit = hex({0, 1, 2, 3, 4, 5, 6, 7}, 1000);
+
+TEST(RecombineCompatibility, GridNeighboursAreCompatible) {
+  // Face neighbour along +x (shares quad 1,2,6,5), edge neighbour, vertex neighbour.
+  EXPECT_FALSE(incompatible(kUnit, hex({1, 10, 11, 2, 5, 12, 13, 6}, 2000)));
+  EXPECT_FALSE(incompatible(kUnit, hex({2, 20, 21, 22, 6, 23, 24, 25}, 2000)));
+  EXPECT_FALSE(incompatible(kUnit, hex({6, 30, 31, 32, 33, 34, 35, 36}, 2000)));
+}
+
+TEST(RecombineCompatibility, Rule1SharedTet) {
+  Candidate other = hex({40, 41, 42, 43, 44, 45, 46, 7}, 2000);
+  EXPECT_FALSE(incompatible(kUnit, other));
+  other.tets[0] = 1000 + 3;
+  std::sort(other.tets.begin(), other.tets.begin() + 5);
+  EXPECT_TRUE(incompatible(kUnit, other));
+  // A face sliver shared by two neighbours is optional for both: no conflict ...
+  Candidate a = kUnit, b = hex({1, 10, 11, 2, 5, 12, 13, 6}, 2000);
+  a.slivers[3] = 999;
+  b.slivers[5] = 999;
+  EXPECT_FALSE(incompatible(a, b));
+  // ... but a sliver that is the other's core tet is.
+  b.tets[0] = 999;
+  std::sort(b.tets.begin(), b.tets.begin() + 5);
+  EXPECT_TRUE(incompatible(a, b));
+}
+
+// Forbidden configuration (1): an edge of one cell is a face diagonal of the other. For hexes
+// this always comes with rule 3, so a pyramid's apex edge (on no quad) shows rule 2 alone.
+TEST(RecombineCompatibility, Rule2EdgeIsDiagonal) {
+  Candidate pyr;
+  pyr.type = CellType::Pyramid;
+  pyr.corners = {10, 11, 12, 13, 0, kInvalid, kInvalid, kInvalid};
+  pyr.num_tets = 2;
+  pyr.tets = {500, 501, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid};
+  pyr.slivers.fill(kInvalid);
+  pyr.diagonals = {1, 0, 0, 0, 0, 0};
+  // Hex whose face F0 = (c0, c3, c2, c1) has diagonal c0-c2 = 0-10, the pyramid's apex edge.
+  Candidate h = hex({0, 20, 10, 21, 22, 23, 24, 25}, 2000, 2);
+  h.diagonals[0] = 1;  // F0 split along v0-v2 of (c0,c3,c2,c1) = c0-c2
+  EXPECT_TRUE(incompatible(pyr, h));
+  EXPECT_TRUE(incompatible(h, pyr));
+  h.diagonals[0] = 2;  // the other diagonal: 0-10 is no longer a mesh edge of h
+  EXPECT_FALSE(incompatible(pyr, h));
+}
+
+// Forbidden configuration (2): two quads share two diagonally opposite vertices.
+TEST(RecombineCompatibility, Rule3DiagonallyOppositeVertices) {
+  // kUnit's F0 = (0,3,2,1): 0 and 2 are opposite. Another hex's F0 holds 0 and 2 opposite too,
+  // with diagonals that are nobody's edges (rule 2 silent).
+  Candidate a = kUnit;
+  a.diagonals[0] = 2;  // 3-1
+  Candidate b = hex({0, 50, 2, 51, 52, 53, 54, 55}, 2000, 1);
+  b.diagonals[0] = 2;  // F0 of b = (0,51,2,50): v1-v3 = 51-50
+  EXPECT_TRUE(incompatible(a, b));
+  // Sharing 0 and 2 as an edge of both is fine (rule 3 needs opposite corners).
+  EXPECT_FALSE(incompatible(kUnit, hex({0, 60, 61, 62, 1, 63, 64, 65}, 2000)));
+}
+
+// Forbidden configuration (3): two quads share three vertices.
+TEST(RecombineCompatibility, Rule4ThreeSharedVertices) {
+  EXPECT_TRUE(incompatible(kUnit, hex({0, 1, 2, 70, 71, 72, 73, 74}, 2000)));
+}
+
+// Remark 3: two hexes sharing three quad vertices with no tet of one adjacent to a tet of the
+// other. Only the vertex -> candidates lists can see them; both selections must reject one.
+TEST(RecombineCompatibility, Remark3ConfigurationRejectedBySelection) {
+  std::vector<Candidate> cands = {kUnit, hex({2, 1, 0, 80, 81, 82, 83, 84}, 3000)};
+  std::sort(cands.begin(), cands.end(), kernels::precedes);
+  EXPECT_TRUE(incompatible(cands[0], cands[1]));
+  const auto seq = kernels::select_sequential(100, cands);
+  const auto par = kernels::select_parallel(100, cands);
+  EXPECT_EQ(seq, (std::vector<std::uint8_t>{1, 0}));
+  EXPECT_EQ(par, seq);
+}
+
+// Meshes with many overlapping candidates: perturbed grids with loose angle limits.
+std::vector<TetMesh> random_inputs() {
+  std::vector<TetMesh> out;
+  for (std::uint32_t seed = 11; seed <= 13; ++seed) {
+    test::RandomGridOptions o;
+    o.n = 6;
+    o.perturbation = 0.25;
+    o.seed = seed;
+    out.push_back(test::make_random_decomposition_grid(o));
+  }
+  TetMesh kuhn = datasets::make_structured_grid(7, 6, 5);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  for (auto& p : kuhn.points) p += Vec3(u(rng), u(rng), u(rng));
+  out.push_back(std::move(kuhn));
+  return out;
+}
+
+TEST(RecombineSelection, ParallelEqualsSequentialAtAnyThreadCount) {
+  kernels::RecombineParams p;
+  p.max_angle_deviation_deg = 80;
+  p.min_scaled_jacobian = 0.0;
+  for (const TetMesh& mesh : random_inputs()) {
+    const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
+    ASSERT_GT(cands.size(), mesh.tets.size() / 4);
+    const auto seq = kernels::select_sequential(mesh.num_vertices(), cands);
+    std::size_t rejected = 0;
+    for (auto s : seq) rejected += s ? 0 : 1;
+    EXPECT_GT(rejected, 0u);  // the input really has conflicts
+    for (int threads : {1, 2, 4, 8}) {
+      oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+      EXPECT_EQ(kernels::select_parallel(mesh.num_vertices(), cands), seq) << threads << " threads";
+      // The candidate list itself does not depend on the thread count either.
+      const auto again = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
+      ASSERT_EQ(again.size(), cands.size());
+      for (std::size_t i = 0; i < cands.size(); ++i) {
+        ASSERT_EQ(again[i].tets, cands[i].tets);
+        ASSERT_EQ(again[i].corners, cands[i].corners);
+        ASSERT_EQ(again[i].error, cands[i].error);
+      }
+    }
+  }
+}
+
+TEST(RecombineSelection, SelectedSetIsIndependentAndMaximal) {
+  kernels::RecombineParams p;
+  p.max_angle_deviation_deg = 80;
+  p.min_scaled_jacobian = 0.0;
+  const TetMesh mesh = random_inputs().front();
+  const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
+  const auto sel = kernels::select_sequential(mesh.num_vertices(), cands);
+  // Brute force over all pairs: selected ones are compatible, and each rejected candidate
+  // conflicts with an earlier selected one (the greedy's defining property).
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    bool blocked = false;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (!sel[j] || !incompatible(cands[i], cands[j])) continue;
+      blocked = true;
+      EXPECT_FALSE(sel[i]) << i << " " << j;
+    }
+    EXPECT_EQ(static_cast<bool>(sel[i]), !blocked) << i;
+  }
+}
+
+TEST(RecombineSelection, WholeResultIdenticalAtAnyThreadCount) {
+  const TetMesh mesh = random_inputs().back();
+  kernels::RecombineResult ref;
+  for (int threads : {1, 2, 4, 8}) {
+    oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    auto r = kernels::recombine(mesh, kernels::RecombineParams{});
+    if (threads == 1) {
+      ref = std::move(r);
+      EXPECT_GT(ref.mesh.hexes.size(), 0u);
+      continue;
+    }
+    EXPECT_EQ(r.mesh.hexes, ref.mesh.hexes);
+    EXPECT_EQ(r.mesh.prisms, ref.mesh.prisms);
+    EXPECT_EQ(r.mesh.pyramids, ref.mesh.pyramids);
+    EXPECT_EQ(r.mesh.tets, ref.mesh.tets);
+    EXPECT_EQ(r.stats.hvol, ref.stats.hvol);
+    EXPECT_EQ(r.stats.sj_mean, ref.stats.sj_mean);
+  }
+}
+
+}  // namespace
+}  // namespace hexflow

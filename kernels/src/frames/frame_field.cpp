@@ -179,13 +179,23 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
     res.cg_residual = r.relative_residual;
   };
   // Projection of the solution onto valid frames; the previous frame seeds the search.
+  // Normal vertices in closed form: their frames are R_n Rz(theta), and the components of
+  // D(R_n)^T t on e0 and e8 are u0.t and u8.t (D is orthogonal), so theta needs no rotation.
+  std::vector<index_t> normal_slot(nu, kInvalid);
+  std::vector<Mat3> normal_frame(normal_unknowns.size());
+  for (std::size_t k = 0; k < normal_unknowns.size(); ++k) {
+    normal_slot[normal_unknowns[k]] = static_cast<index_t>(k);
+    normal_frame[k] = rotation_to_z(bf.normal[vertex_of[normal_unknowns[k]]]);
+  }
   auto project = [&](std::vector<Mat3>& out, std::vector<SH9>& qout, bool warm) {
     for_each(nu, 64, [&](std::size_t u) {
       const VertId v = vertex_of[u];
       const SH9 t = Eigen::Map<const SH9>(&x[u * kB]);
       if (t.norm() > 1e-12) {
-        out[v] = bf.kind[v] == FrameVertexKind::Normal ? sh4_project_with_normal(t, bf.normal[v])
-                                                       : sh4_project(t, warm ? &rot[v] : nullptr);
+        if (const index_t k = normal_slot[u]; k != kInvalid)
+          out[v] = normal_frame[k] * rotation_z(0.25 * std::atan2(u0[k].dot(t), u8[k].dot(t)));
+        else
+          out[v] = sh4_project(t, warm ? &rot[v] : nullptr);
       }
       qout[v] = sh4_of_frame(out[v]);
     });
@@ -205,7 +215,7 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
   // Rounds: a short implicit diffusion of the projected field, then projection again.
   double degree = 0;
   for (std::size_t u = 0; u < nu; ++u) degree += double(lap.row_ptr[u + 1] - lap.row_ptr[u] - 1);
-  const double mu = nu ? 0.25 * degree / double(nu) : 0;
+  const double mu = nu ? p.round_shift * degree / double(nu) : 0;
   std::vector<Mat3> trial_rot(rot);
   std::vector<SH9> trial_q(q);
   for (int round = 0; round < p.max_rounds && nu; ++round) {

@@ -32,17 +32,19 @@ std::vector<CubeRotation> edge_rotations(const MeshEdges& edges, const std::vect
 std::vector<TetId> ff_singular_tets(const TetMesh& mesh, const MeshEdges& edges,
                                     const std::vector<CubeRotation>& edge_rotation) {
   std::vector<std::uint8_t> singular(mesh.tets.size(), 0);
-  // R_ab for a directed pair, from the i < j table.
-  auto r = [&](VertId a, VertId b) {
-    const CubeRotation rab = edge_rotation[edges.find(a, b)];
-    return a < b ? rab : rab.inverse();
-  };
+  const std::vector<EdgeId> tet_edges = tet_edge_ids(mesh, edges);
+  // Local vertex pair -> local edge (kTetEdges order).
+  static constexpr int kLocalEdge[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
   oneapi::tbb::parallel_for(Range(0, mesh.tets.size(), kGrainCheap / 4), [&](const Range& range) {
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
       const Tet& c = mesh.tets[t];
+      // R_ab for a directed pair of local vertices, from the i < j table.
+      auto r = [&](int a, int b) {
+        const CubeRotation rab = edge_rotation[tet_edges[6 * t + kLocalEdge[a][b]]];
+        return c[a] < c[b] ? rab : rab.inverse();
+      };
       for (const auto& f : kTetFacetVerts) {
-        const VertId i = c[f[0]], j = c[f[1]], k = c[f[2]];
-        if (!(r(i, j) * r(j, k) * r(k, i) == CubeRotation::identity())) {
+        if (!(r(f[0], f[1]) * r(f[1], f[2]) * r(f[2], f[0]) == CubeRotation::identity())) {
           singular[t] = 1;
           break;
         }

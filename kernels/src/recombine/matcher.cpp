@@ -158,6 +158,9 @@ struct Matcher {
         // Is the template's diagonal, seen in the final face, v0-v2 or v1-v3?
         tdiag = (label[v[0]] == d0 || label[v[2]] == d0) ? 0 : 1;
       }
+      // A quad folded along its diagonal by more than the angle threshold is no hex face: this
+      // drops the folded 5-tet "hex" around the sliver of a 7-tet decomposition (docs Sec. 8.3).
+      if (detail::quad_bend(P[w[0]], P[w[1]], P[w[2]], P[w[3]], tdiag) > max_dev) return false;
       c.diagonals[q] = static_cast<std::uint8_t>(1u << tdiag);
       int final_diag = tdiag;
       if (params.merge_slivers) {

@@ -28,6 +28,16 @@ double max_corner_deviation(const Vec3& a, const Vec3& b, const Vec3& c, const V
   return worst;
 }
 
+double quad_bend(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int diagonal) {
+  const Vec3* q[4] = {&a, &b, &c, &d};
+  // Both triangle normals point the same way (outward) for a consistently ordered quad.
+  const int s = diagonal == 0 ? 0 : 1;
+  const Vec3& p0 = *q[s];
+  const Vec3 n1 = (*q[s + 1] - p0).cross(*q[(s + 2) % 4] - p0);
+  const Vec3 n2 = (*q[(s + 2) % 4] - p0).cross(*q[(s + 3) % 4] - p0);
+  return angle_between(n1, n2);
+}
+
 double quad_error(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int diagonal) {
   const Vec3* q[4] = {&a, &b, &c, &d};
   double corners = 0;
@@ -36,12 +46,7 @@ double quad_error(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, in
     const double dev = angle_between(*q[(k + 1) % 4] - p, *q[(k + 3) % 4] - p) - std::numbers::pi / 2;
     corners += dev * dev;
   }
-  // Both triangle normals point the same way (outward) for a consistently ordered quad.
-  const int s = diagonal == 0 ? 0 : 1;
-  const Vec3& p0 = *q[s];
-  const Vec3 n1 = (*q[s + 1] - p0).cross(*q[(s + 2) % 4] - p0);
-  const Vec3 n2 = (*q[(s + 2) % 4] - p0).cross(*q[(s + 3) % 4] - p0);
-  const double bend = angle_between(n1, n2);
+  const double bend = quad_bend(a, b, c, d, diagonal);
   return bend * bend + 0.25 * corners;
 }
 

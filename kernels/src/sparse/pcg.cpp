@@ -21,20 +21,42 @@ void for_each_index(std::size_t n, F&& f) {
 }
 }  // namespace
 
-void multiply(const CsrMatrix& a, std::span<const double> x, std::span<double> y, int block) {
-  HEXFLOW_ASSERT(x.size() == std::size_t{a.cols} * block && y.size() == std::size_t{a.rows} * block);
-  const std::size_t k = static_cast<std::size_t>(block);
-  oneapi::tbb::parallel_for(Range(0, a.rows, kGrainCheap / 8), [&](const Range& r) {
+namespace {
+// The block width is a template parameter so that the inner loops unroll and vectorize.
+template <std::size_t K>
+void multiply_block(const CsrMatrix& a, const double* x, double* y) {
+  oneapi::tbb::parallel_for(Range(0, a.rows, 512), [&](const Range& r) {
     for (std::size_t row = r.begin(); row != r.end(); ++row) {
-      double* out = &y[row * k];
-      for (std::size_t c = 0; c < k; ++c) out[c] = 0;
+      double acc[K] = {};
       for (std::size_t e = a.row_ptr[row]; e < a.row_ptr[row + 1]; ++e) {
         const double v = a.val[e];
-        const double* in = &x[std::size_t{a.col[e]} * k];
-        for (std::size_t c = 0; c < k; ++c) out[c] += v * in[c];
+        const double* in = x + std::size_t{a.col[e]} * K;
+        for (std::size_t c = 0; c < K; ++c) acc[c] += v * in[c];
       }
+      for (std::size_t c = 0; c < K; ++c) y[row * K + c] = acc[c];
     }
   });
+}
+
+void multiply_generic(const CsrMatrix& a, const double* x, double* y, std::size_t k) {
+  oneapi::tbb::parallel_for(Range(0, a.rows, 512), [&](const Range& r) {
+    for (std::size_t row = r.begin(); row != r.end(); ++row) {
+      double* out = y + row * k;
+      for (std::size_t c = 0; c < k; ++c) out[c] = 0;
+      for (std::size_t e = a.row_ptr[row]; e < a.row_ptr[row + 1]; ++e)
+        for (std::size_t c = 0; c < k; ++c) out[c] += a.val[e] * x[std::size_t{a.col[e]} * k + c];
+    }
+  });
+}
+}  // namespace
+
+void multiply(const CsrMatrix& a, std::span<const double> x, std::span<double> y, int block) {
+  HEXFLOW_ASSERT(block >= 1 && x.size() == std::size_t{a.cols} * block && y.size() == std::size_t{a.rows} * block);
+  switch (block) {
+    case 1: multiply_block<1>(a, x.data(), y.data()); break;
+    case 9: multiply_block<9>(a, x.data(), y.data()); break;
+    default: multiply_generic(a, x.data(), y.data(), static_cast<std::size_t>(block));
+  }
 }
 
 void CsrOperator::apply(std::span<const double> x, std::span<double> y) const { multiply(a_, x, y, block_); }

@@ -16,13 +16,17 @@ namespace hexflow::kernels {
 struct FrameFieldParams {
   double size = 0;                  ///< uniform hex edge h; <= 0: the average edge length
   std::vector<double> vertex_size;  ///< per-vertex h (overrides `size` when not empty)
-  double boundary_weight = 100;     ///< scale of the boundary rows (their penalty is its square)
+  double boundary_weight = 10;      ///< scale of the boundary rows (their penalty is its square);
+                                    ///< the projection enforces the normals exactly anyway, and a
+                                    ///< softer penalty keeps the system well conditioned
   double feature_cos = 0.7;         ///< |cos| making a frame axis follow a face normal (§1.2)
-  int max_rounds = 20;              ///< diffusion + projection rounds after initialization
+  int max_rounds = 10;              ///< diffusion + projection rounds after initialization
+  double round_shift = 0.25;        ///< 1 / (diffusion time) of a round, in units of the mean
+                                    ///< vertex degree: smaller diffuses further per round
   double min_relative_gain = 1e-4;  ///< stop when a round lowers the energy by less than this
-  double cg_tolerance = 1e-8;       ///< relative residual of the initial solve
-  double round_cg_tolerance = 1e-5; ///< relative residual of the solves of the rounds (followed
-                                    ///< by a projection, they need less)
+  double cg_tolerance = 1e-5;       ///< relative residual of the initial solve (its solution is
+                                    ///< only projected: 1e-8 gave the same frames within 0.1 deg)
+  double round_cg_tolerance = 1e-4; ///< relative residual of the solves of the rounds
 };
 
 enum class FrameVertexKind : std::uint8_t {

@@ -17,8 +17,10 @@ struct RecombineParams {
   bool prisms = true;
   bool pyramids = true;
   /// Early rejection: a candidate whose quad corner angles deviate from 90 degrees by more than
-  /// this is dropped while it is matched (docs Sec. 9.1).
-  double max_angle_deviation_deg = 60.0;
+  /// this, or whose quads fold along their diagonal by more than this, is dropped (docs Sec. 9.1).
+  /// 40 and not 45-60: on lattice points, sheared hexes have corners of exactly 45 or 135 degrees,
+  /// and letting them in multiplies the candidates (x7 on a Kuhn grid) for no selected hex.
+  double max_angle_deviation_deg = 40.0;
   /// Hexes whose scaled Jacobian (9-point Verdict variant) is not above this are dropped. 0.2 is
   /// an FEM validity floor; it also drops the genuine but folded 5-tet "hex" that the central-tet
   /// template finds around the interior sliver of a 7-tet decomposition (docs Sec. 8.3).
