@@ -15,9 +15,13 @@ using Range = oneapi::tbb::blocked_range<std::size_t>;
 
 EdgeId MeshEdges::find(VertId a, VertId b) const {
   if (a > b) std::swap(a, b);
-  const std::array<VertId, 2> key = {a, b};
-  auto it = std::lower_bound(edges.begin(), edges.end(), key);
-  return it != edges.end() && *it == key ? static_cast<EdgeId>(it - edges.begin()) : kInvalid;
+  if (std::size_t{a} + 1 >= vertex_ptr.size()) return kInvalid;
+  // Scan the ~15 edges around a (contiguous, cache friendly) rather than bisect all edges.
+  for (std::size_t k = vertex_ptr[a]; k < vertex_ptr[a + 1]; ++k) {
+    const EdgeId e = vertex_edge[k];
+    if (edges[e][0] == a && edges[e][1] == b) return e;
+  }
+  return kInvalid;
 }
 
 MeshEdges build_mesh_edges(const TetMesh& mesh) {

@@ -171,10 +171,13 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
   FrameOperator op(lap, normal_unknowns, u0, u8, w2);
   std::vector<double> x(nu * kB, 0.0), rhs(nu * kB);
 
+  PcgWorkspace workspace;
+  std::vector<double> inv;
+  double inv_mu = -1;
   auto solve = [&](double mu, double tolerance) {
     op.set_shift(mu);
-    const std::vector<double> inv = op.inverse_diagonal();
-    const PcgResult r = solve_pcg(op, inv, rhs, x, {tolerance, 20000});
+    if (mu != inv_mu) inv = op.inverse_diagonal(), inv_mu = mu;
+    const PcgResult r = solve_pcg(op, inv, rhs, x, {tolerance, 20000}, &workspace);
     res.cg_iterations += r.iterations;
     res.cg_residual = r.relative_residual;
   };

@@ -75,7 +75,7 @@ double dot(std::span<const double> a, std::span<const double> b) {
 }
 
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
-                    std::span<double> x, const PcgParams& params) {
+                    std::span<double> x, const PcgParams& params, PcgWorkspace* workspace) {
   const std::size_t n = a.size();
   HEXFLOW_ASSERT(b.size() == n && x.size() == n && inv_diag.size() == n);
   PcgResult result;
@@ -85,7 +85,10 @@ PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, s
     result.converged = true;
     return result;
   }
-  std::vector<double> r(n), z(n), p(n), q(n);
+  PcgWorkspace local;
+  PcgWorkspace& w = workspace ? *workspace : local;
+  for (auto* v : {&w.r, &w.z, &w.p, &w.q}) v->resize(n);  // every entry is written before use
+  std::vector<double>&r = w.r, &z = w.z, &p = w.p, &q = w.q;
   a.apply(x, q);
   for_each_index(n, [&](std::size_t i) {
     r[i] = b[i] - q[i];

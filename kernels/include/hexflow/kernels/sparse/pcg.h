@@ -47,8 +47,13 @@ struct PcgResult {
   bool converged = false;
 };
 
+/// Scratch vectors of a solve, kept between solves of the same size to avoid reallocating.
+struct PcgWorkspace {
+  std::vector<double> r, z, p, q;
+};
+
 /// Solves A x = b from the initial x, with the preconditioner x -> inv_diag .* x.
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
-                    std::span<double> x, const PcgParams& params);
+                    std::span<double> x, const PcgParams& params, PcgWorkspace* workspace = nullptr);
 
 }  // namespace hexflow::kernels
