@@ -7,6 +7,7 @@
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/tet_adjacency.h"
+#include "hexflow/graph/tet_input.h"
 
 namespace hexflow::apps {
 
@@ -33,6 +34,7 @@ int convert(const ConvertArgs& a, Streams io) {
   const HexDomMesh& m = file.mesh;
   if (io::is_surface_format(fout)) {
     TetMesh tm = to_tet_mesh(m);
+    graph::validate_tet_mesh(tm, in.string());  // a boundary of broken tets would be garbage
     const BoundarySurface b = extract_boundary(tm, build_tet_adjacency(tm));
     io::write_surface(out, b.surface, wo);
     io.out << fmt::format("wrote the boundary of {} to {}: {} vertices, {} triangles\n", in.string(), out.string(),

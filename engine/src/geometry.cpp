@@ -44,9 +44,16 @@ int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 Vec3 triangle_area_vector(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a); }
 
+std::size_t first_out_of_range(std::span<const Vec3> points) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (!(points[i].cwiseAbs().maxCoeff() <= kMaxCoordinate)) return i;
+  return points.size();
+}
+
 BoundingBox bounding_box(std::span<const Vec3> points) {
-  // min/max are exact and order-independent, so a plain parallel_reduce is deterministic.
-  return oneapi::tbb::parallel_reduce(
+  // min/max are exact but not order-independent for -0.0 vs +0.0: a deterministic split keeps
+  // even the sign of a zero the same at any thread count.
+  return oneapi::tbb::parallel_deterministic_reduce(
       oneapi::tbb::blocked_range<std::size_t>(0, points.size(), kGrainCheap), BoundingBox{},
       [&](const oneapi::tbb::blocked_range<std::size_t>& r, BoundingBox box) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) box.extend(points[i]);

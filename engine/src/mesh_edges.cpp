@@ -15,13 +15,11 @@ using Range = oneapi::tbb::blocked_range<std::size_t>;
 
 EdgeId MeshEdges::find(VertId a, VertId b) const {
   if (a > b) std::swap(a, b);
-  if (std::size_t{a} + 1 >= vertex_ptr.size()) return kInvalid;
-  // Scan the ~15 edges around a (contiguous, cache friendly) rather than bisect all edges.
-  for (std::size_t k = vertex_ptr[a]; k < vertex_ptr[a + 1]; ++k) {
-    const EdgeId e = vertex_edge[k];
-    if (edges[e][0] == a && edges[e][1] == b) return e;
-  }
-  return kInvalid;
+  if (std::size_t{a} + 1 >= lo_ptr.size()) return kInvalid;
+  const auto first = edges.begin() + lo_ptr[a], last = edges.begin() + lo_ptr[a + 1];
+  const std::array<VertId, 2> key = {a, b};
+  const auto it = std::lower_bound(first, last, key);
+  return it != last && *it == key ? static_cast<EdgeId>(it - edges.begin()) : kInvalid;
 }
 
 MeshEdges build_mesh_edges(const TetMesh& mesh) {
@@ -39,6 +37,9 @@ MeshEdges build_mesh_edges(const TetMesh& mesh) {
   oneapi::tbb::parallel_for(Range(0, keys.size(), kGrainCheap), [&](const Range& r) {
     for (std::size_t e = r.begin(); e != r.end(); ++e) m.edges[e] = {detail::edge_key_lo(keys[e]), detail::edge_key_hi(keys[e])};
   });
+  m.lo_ptr.assign(mesh.points.size() + 1, 0);
+  for (const auto& e : m.edges) ++m.lo_ptr[e[0] + 1];
+  for (std::size_t v = 0; v < mesh.points.size(); ++v) m.lo_ptr[v + 1] += m.lo_ptr[v];
   // Vertex -> edges: counting sort by endpoint keeps edge ids increasing within each vertex.
   m.vertex_ptr.assign(mesh.points.size() + 1, 0);
   for (const auto& e : m.edges) {

@@ -88,11 +88,17 @@ bool strictly_inside_wedge(const Vec3& apex, const Vec3& d, const Vec3& e, const
 }  // namespace
 
 bool triangles_intersect(const Tri3& a, const Tri3& b) {
-  // Shared vertices (by exact position).
+  // Shared vertices (by exact position), each corner matched at most once. Degenerate
+  // triangles (repeated corners) are not handled here: callers skip them.
   int sa[3], sb[3], n = 0;
+  bool used_b[3] = {false, false, false};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      if (a[i] == b[j]) sa[n] = i, sb[n] = j, ++n;
+      if (!used_b[j] && a[i] == b[j]) {
+        sa[n] = i, sb[n] = j, ++n;
+        used_b[j] = true;
+        break;
+      }
   if (n == 0) return disjoint_triangles_meet(a, b);
   if (n >= 3) return true;  // the same triangle twice
   if (n == 2) {
@@ -118,8 +124,15 @@ SelfIntersections find_self_intersections(const TriSurface& surface) {
   using Range = oneapi::tbb::blocked_range<std::size_t>;
   const std::size_t nt = surface.tris.size();
   std::vector<BoundingBox> boxes(nt);
-  for (std::size_t t = 0; t < nt; ++t)
-    for (index_t v : surface.tris[t]) boxes[t].extend(surface.points[v]);
+  // Degenerate triangles (repeated corners, zero area) have no interior to intersect; they are
+  // reported by check_surface, and skipped here.
+  std::vector<std::uint8_t> skip(nt, 0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Tri& f = surface.tris[t];
+    for (index_t v : f) boxes[t].extend(surface.points[v]);
+    const Vec3 &p0 = surface.points[f[0]], &p1 = surface.points[f[1]], &p2 = surface.points[f[2]];
+    skip[t] = p0 == p1 || p1 == p2 || p0 == p2 || (p1 - p0).cross(p2 - p0).squaredNorm() == 0;
+  }
   const AabbTree tree(boxes);
   auto corners = [&](std::size_t t) {
     const Tri& f = surface.tris[t];
@@ -130,9 +143,10 @@ SelfIntersections find_self_intersections(const TriSurface& surface) {
   std::vector<index_t> first(nt, kInvalid);
   oneapi::tbb::parallel_for(Range(0, nt, 256), [&](const Range& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (skip[i]) continue;
       const Tri3 a = corners(i);
       tree.for_each_overlap(boxes[i], [&](std::size_t j) {
-        if (j <= i || !triangles_intersect(a, corners(j))) return;
+        if (j <= i || skip[j] || !triangles_intersect(a, corners(j))) return;
         ++hits[i];
         first[i] = std::min<index_t>(first[i], static_cast<index_t>(j));
       });

@@ -22,6 +22,13 @@ struct FacetKey {
   FacetId facet() const { return static_cast<FacetId>(lo & 0xffffffffu); }
 };
 
+// Parity of the permutation sorting the facet's outward vertex order: two tets glued properly
+// see their common triangle with opposite orientations, hence opposite parities.
+bool facet_parity(const Tet& t, unsigned lf) {
+  const index_t a = t[kTetFacetVerts[lf][0]], b = t[kTetFacetVerts[lf][1]], c = t[kTetFacetVerts[lf][2]];
+  return ((a > b) + (a > c) + (b > c)) % 2;
+}
+
 FacetKey make_key(const Tet& t, unsigned lf, FacetId f) {
   std::array<index_t, 3> v = {t[kTetFacetVerts[lf][0]], t[kTetFacetVerts[lf][1]], t[kTetFacetVerts[lf][2]]};
   if (v[0] > v[1]) std::swap(v[0], v[1]);
@@ -47,6 +54,7 @@ TetAdjacency build_tet_adjacency(const TetMesh& mesh) {
 
   TetAdjacency adj;
   adj.opposite.resize(nf);
+  auto parity = [&](FacetId f) { return facet_parity(mesh.tets[tet_of(f)], local_of(f)); };
   // Each run of equal triangles is handled by the task that owns its first key.
   oneapi::tbb::parallel_for(Range(0, nf, kGrainCheap), [&](const Range& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
@@ -56,10 +64,10 @@ TetAdjacency build_tet_adjacency(const TetMesh& mesh) {
       const std::size_t run = j - i;
       if (run == 1) {
         adj.opposite[keys[i].facet()] = kBorder;
-      } else if (run == 2) {
+      } else if (run == 2 && parity(keys[i].facet()) != parity(keys[i + 1].facet())) {
         adj.opposite[keys[i].facet()] = keys[i + 1].facet();
         adj.opposite[keys[i + 1].facet()] = keys[i].facet();
-      } else {
+      } else {  // three or more tets, or two on the same side (folded over / duplicated)
         for (std::size_t k = i; k < j; ++k) adj.opposite[keys[k].facet()] = kNonManifold;
       }
     }

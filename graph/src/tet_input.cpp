@@ -11,6 +11,9 @@ namespace hexflow::graph {
 
 std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
   if (mesh.tets.empty()) throw InputError(file, {}, "the mesh has no tetrahedra");
+  if (const std::size_t v = first_out_of_range(mesh.points); v < mesh.points.size())
+    throw InputError(file, FileLocation::item("vertex", v),
+                     "coordinate beyond +-1e100 (rescale the model: exact predicates need headroom)");
   TetOrientation o = classify_tets(mesh);
   if (o.degenerate)
     throw InputError(file, FileLocation::item("tetrahedron", o.first_degenerate),
@@ -29,9 +32,13 @@ std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
                      "inverted tetrahedron (orientation opposite to the rest of the mesh); " +
                          std::to_string(o.inverted) + " in all");
   const TetAdjacency adj = build_tet_adjacency(mesh);
-  if (adj.num_nonmanifold_facets)
-    throw InputError(file, {}, std::to_string(adj.num_nonmanifold_facets) +
-                                   " tet facets are shared by three or more tetrahedra (overlapping or duplicate tets)");
+  if (adj.num_nonmanifold_facets) {
+    FacetId f = 0;
+    while (adj.opposite[f] != kNonManifold) ++f;
+    throw InputError(file, FileLocation::item("tetrahedron", tet_of(f)),
+                     "overlapping tets: " + std::to_string(adj.num_nonmanifold_facets) +
+                         " facets shared by three or more tetrahedra, or by two on the same side");
+  }
   return flipped;
 }
 

@@ -30,6 +30,16 @@ TEST(SelfIntersection, PairCases) {
   EXPECT_FALSE(triangles_intersect(base, {Vec3(0, 0, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)}));
 }
 
+TEST(SelfIntersection, DegenerateTrianglesAreSkippedNotCrashedOn) {
+  TriSurface s;
+  s.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 0}};
+  s.tris = {{0, 1, 2}, {0, 0, 3}, {0, 4, 1}, {1, 2, 3}};  // repeated id, repeated position
+  EXPECT_EQ(find_self_intersections(s).count, 0u);
+  // Each corner is matched once even when positions repeat.
+  EXPECT_TRUE(triangles_intersect({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)},
+                                  {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}));
+}
+
 TEST(SelfIntersection, CatalogModelsAreClean) {
   for (const auto& m : datasets::catalog()) {
     const auto s = datasets::make_model(m.name, 0);

@@ -83,6 +83,27 @@ TEST(TetAdjacency, DuplicatedTetMakesNonManifoldFacets) {
   EXPECT_EQ(adj.opposite, brute_force_opposite(m));
 }
 
+TEST(TetAdjacency, TwoTetsOnTheSameSideOfAFacetAreNotNeighbours) {
+  // (0,1,2,3) and (0,1,2,4) are both positive with 3 and 4 above the triangle 012: a fold-over.
+  TetMesh m;
+  m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, 1}, {0.3, 0.1, 2}};
+  m.tets = {{0, 1, 2, 3}, {0, 1, 2, 4}};
+  ASSERT_EQ(classify_tets(m).positive, 2u);
+  const TetAdjacency adj = build_tet_adjacency(m);
+  EXPECT_EQ(adj.num_nonmanifold_facets, 2u);
+  EXPECT_EQ(adj[facet_of(0, 3)], kNonManifold);
+  EXPECT_EQ(adj[facet_of(1, 3)], kNonManifold);
+  // A tet listed twice is not a closed mesh of its own either.
+  TetMesh d;
+  d.points = m.points;
+  d.tets = {{0, 1, 2, 3}, {0, 1, 2, 3}};
+  EXPECT_EQ(build_tet_adjacency(d).num_nonmanifold_facets, 8u);
+  // Properly glued: the apex below the triangle.
+  m.points[4] = {0.3, 0.1, -2};
+  m.tets[1] = {0, 2, 1, 4};
+  EXPECT_EQ(build_tet_adjacency(m)[facet_of(0, 3)], facet_of(1, 3));
+}
+
 TEST(TetAdjacency, GridBorderFacetCountIsExact) {
   const TetMesh m = datasets::make_structured_grid(5, 6, 7);
   const TetAdjacency adj = build_tet_adjacency(m);

@@ -82,6 +82,23 @@ TEST(Tetrahedralize, RejectsSelfIntersectingSurfaces) {
   EXPECT_THROW(kernels::tetrahedralize_surface(a.surface, {}), GeometryError);
 }
 
+TEST(Tetrahedralize, RefusesSizesThatWouldExplode) {
+  kernels::TetrahedralizeParams p;
+  p.target_edge = 1e-5;
+  EXPECT_THROW(kernels::tetrahedralize_surface(datasets::make_model("box", 0.5).surface, p), GeometryError);
+}
+
+TEST(Tetrahedralize, RejectsHugeCoordinates) {
+  auto model = datasets::make_model("box", 0.5);
+  model.surface.points[3].x() = 1e120;
+  try {
+    kernels::tetrahedralize_surface(model.surface, {});
+    ADD_FAILURE() << "no error";
+  } catch (const GeometryError& e) {
+    EXPECT_NE(std::string(e.what()).find("1e100"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Tetrahedralize, RejectsEmptySurfaces) { EXPECT_THROW(kernels::tetrahedralize_surface({}, {}), GeometryError); }
 
 // The paper's "tet input" on the public models: volume equals the enclosed volume.

@@ -42,7 +42,7 @@ TetMesh make_random_decomposition_grid(const RandomGridOptions& o) {
               (i + static_cast<index_t>(ideal[l][0])) + m * ((j + static_cast<index_t>(ideal[l][1])) + m * (k + static_cast<index_t>(ideal[l][2])));
         // Faces fixed by earlier cubes; with a sliver the required diagonal is the other one.
         std::vector<std::pair<std::size_t, Pair>> need;
-        std::vector<std::array<index_t, 4>> glue;
+        std::vector<std::array<index_t, 4>> glue;  // slivers, listed as the flat tet to add
         for (std::size_t q = 0; q < 6; ++q) {
           std::array<index_t, 4> f{};
           for (int c = 0; c < 4; ++c) f[static_cast<std::size_t>(c)] = id[quads[q][static_cast<std::size_t>(c)]];
@@ -50,8 +50,15 @@ TetMesh make_random_decomposition_grid(const RandomGridOptions& o) {
           if (it == diagonal.end()) continue;
           Pair d = it->second;
           if (sliver(rng)) {
-            d = d == ordered(f[0], f[2]) ? ordered(f[1], f[3]) : ordered(f[0], f[2]);
-            glue.push_back(f);
+            // The flat tet (a,b,c,d) shows its a-c triangles on the side against which (a,b,c,d)
+            // turns clockwise. f turns counter-clockwise seen from the earlier cube's side, so
+            // list f backwards from an end of the earlier cube's diagonal: that side then sees
+            // the earlier diagonal and this cube's side the other one, each the opposite way
+            // round (a consistent combinatorial orientation of a flat tet).
+            const bool earlier_02 = d == ordered(f[0], f[2]);
+            glue.push_back(earlier_02 ? std::array<index_t, 4>{f[0], f[3], f[2], f[1]}
+                                      : std::array<index_t, 4>{f[1], f[0], f[3], f[2]});
+            d = earlier_02 ? ordered(f[1], f[3]) : ordered(f[0], f[2]);
           }
           need.push_back({q, d});
         }
@@ -68,7 +75,7 @@ TetMesh make_random_decomposition_grid(const RandomGridOptions& o) {
         HEXFLOW_ASSERT(!fits.empty());
         const Decomposition& dec = decs[fits[std::uniform_int_distribution<std::size_t>(0, fits.size() - 1)(rng)]];
         for (const auto& t : dec.tets) mesh.tets.push_back({id[t[0]], id[t[1]], id[t[2]], id[t[3]]});
-        for (const auto& f : glue) mesh.tets.push_back({f[0], f[1], f[2], f[3]});  // a flat face sliver
+        for (const auto& f : glue) mesh.tets.push_back({f[0], f[1], f[2], f[3]});
         for (std::size_t q = 0; q < 6; ++q) {
           const auto& v = quads[q];
           std::array<index_t, 4> f{};

@@ -19,6 +19,9 @@ std::string number(double x) {
 
 TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const TetrahedralizeParams& params) {
   if (surface.tris.empty()) throw GeometryError("the surface has no triangles");
+  if (const std::size_t v = first_out_of_range(surface.points); v < surface.points.size())
+    throw GeometryError("vertex " + std::to_string(v) + " has a coordinate beyond +-1e100");
+
   const SurfaceCheck check = check_surface(surface);
   if (!check.is_closed_solid_boundary())
     throw GeometryError("the surface does not bound a solid: " + check.first_problem());
@@ -35,13 +38,20 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   result.target_edge = params.target_edge > 0 ? params.target_edge : average_edge_length(surface);
   if (!std::isfinite(result.target_edge) || result.target_edge <= 0)
     throw GeometryError("cannot derive a positive target edge length from the surface");
+  // Refuse sizes that would ask TetGen for more tets than 32-bit ids (or memory) allow.
+  const double regular = std::pow(result.target_edge, 3) / (6.0 * std::sqrt(2.0));
+  const double estimate = check.signed_volume / regular;
+  if (!(estimate < 4e8))
+    throw GeometryError("a target edge of " + number(result.target_edge) + " would make about " +
+                        std::to_string(static_cast<long long>(std::min(estimate, 1e18))) +
+                        " tets (more than 400 million): choose a larger size");
 
   // p: PLC input; q: radius-edge bound; a: volume bound of a regular tet of the target edge
   // (h^3 / (6 sqrt 2)); M: never merge nearly coplanar facets (that would move the boundary);
   // Y: no Steiner points on the surface; Q: quiet.
   std::string sw = "p";
   if (params.radius_edge_ratio > 0) sw += "q" + number(params.radius_edge_ratio);
-  sw += "a" + number(std::pow(result.target_edge, 3) / (6.0 * std::sqrt(2.0)));
+  sw += "a" + number(regular);
   if (!params.split_boundary) sw += "Y";
   sw += "MQ";
   result.switches = sw;

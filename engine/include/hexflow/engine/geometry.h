@@ -38,6 +38,13 @@ struct BoundingBox {
   double diagonal() const { return extent().norm(); }
 };
 
+/// Largest coordinate magnitude hexflow accepts: beyond it products of coordinate differences
+/// can overflow and the exact predicates would no longer be exact.
+inline constexpr double kMaxCoordinate = 1e100;
+/// Index of the first point with a coordinate of magnitude > kMaxCoordinate (or not finite),
+/// or points.size() if there is none.
+std::size_t first_out_of_range(std::span<const Vec3> points);
+
 /// Bounding box of a point array (parallel, deterministic).
 BoundingBox bounding_box(std::span<const Vec3> points);
 

@@ -13,9 +13,11 @@ struct MeshEdges {
   std::vector<std::array<VertId, 2>> edges;  ///< #E, (i, j) with i < j, sorted lexicographically
   std::vector<std::size_t> vertex_ptr;       ///< #V + 1: edges around v are vertex_edge[vertex_ptr[v] ..)
   std::vector<EdgeId> vertex_edge;           ///< 2 #E, increasing edge ids per vertex
+  std::vector<EdgeId> lo_ptr;                ///< #V + 1: edges whose smaller end is v are lo_ptr[v] ..
 
   index_t num_edges() const { return static_cast<index_t>(edges.size()); }
-  /// Id of edge {a, b}, or kInvalid if it is not an edge (binary search).
+  /// Id of edge {a, b}, or kInvalid if it is not an edge (binary search among the edges whose
+  /// smaller end is min(a, b): O(log valence)).
   EdgeId find(VertId a, VertId b) const;
   /// The other end of edge e seen from v.
   VertId other(EdgeId e, VertId v) const { return edges[e][0] == v ? edges[e][1] : edges[e][0]; }

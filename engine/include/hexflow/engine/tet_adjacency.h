@@ -8,11 +8,13 @@
 namespace hexflow {
 
 /// opposite[4t+lf] = 4t'+lf' of the neighbouring tet across facet lf of t, kBorder on the
-/// boundary, kNonManifold where three or more tets share the triangle. 16 B per tet.
+/// boundary, kNonManifold where three or more tets share the triangle or where two share it
+/// from the same side (a fold-over or a duplicated tet; tets must be consistently oriented).
+/// 16 B per tet.
 struct TetAdjacency {
   std::vector<FacetId> opposite;  ///< #T x 4
   std::size_t num_border_facets = 0;
-  std::size_t num_nonmanifold_facets = 0;  ///< facets sharing a triangle with 2+ other facets
+  std::size_t num_nonmanifold_facets = 0;  ///< facets marked kNonManifold
 
   FacetId operator[](FacetId f) const { return opposite[f]; }
   bool is_border(FacetId f) const { return opposite[f] == kBorder; }
