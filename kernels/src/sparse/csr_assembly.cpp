@@ -2,7 +2,6 @@
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_scan.h>
-#include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
 
@@ -29,15 +28,9 @@ void exclusive_scan(const std::vector<std::size_t>& v, std::vector<std::size_t>&
       [](std::size_t a, std::size_t b) { return a + b; });
 }
 
-// A triplet with its position in emission order: sorting by (row, col, seq) is a total order,
-// so duplicates are summed in emission order whatever the thread count.
-struct Keyed {
-  std::uint64_t rc;
-  std::size_t seq;
-  double value;
-  bool operator<(const Keyed& o) const { return rc < o.rc || (rc == o.rc && seq < o.seq); }
-};
-
+// Fixed number of blocks of the counting sort: it depends on nothing but the input, so the
+// result is the same at any thread count.
+constexpr std::size_t kBlocks = 16;
 class SpanSource final : public TripletSource {
  public:
   explicit SpanSource(std::span<const Triplet> t) : t_(t) {}
@@ -51,6 +44,7 @@ class SpanSource final : public TripletSource {
 }  // namespace
 
 CsrMatrix assemble_csr(index_t rows, index_t cols, const TripletSource& source) {
+  // 1. Count per item, prefix-sum, fill: the triplets in emission order.
   const std::size_t items = source.num_items();
   std::vector<std::size_t> counts(items), offset;
   oneapi::tbb::parallel_for(Range(0, items, kGrainCheap), [&](const Range& r) {
@@ -58,58 +52,85 @@ CsrMatrix assemble_csr(index_t rows, index_t cols, const TripletSource& source) 
   });
   exclusive_scan(counts, offset);
   const std::size_t total = offset.back();
-
-  std::vector<Keyed> keyed(total);
+  std::vector<Triplet> emitted(total);
   oneapi::tbb::parallel_for(Range(0, items, kGrainCheap / 16), [&](const Range& r) {
-    std::vector<Triplet> buf;
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      buf.resize(counts[i]);
-      source.emit(i, buf);
-      for (std::size_t k = 0; k < buf.size(); ++k) {
-        const Triplet& t = buf[k];
+      const std::span<Triplet> out(emitted.data() + offset[i], counts[i]);
+      source.emit(i, out);
+      for (const Triplet& t : out)
         if (t.row >= rows || t.col >= cols) throw InternalError("triplet out of range", std::source_location::current());
-        keyed[offset[i] + k] = {(std::uint64_t{t.row} << 32) | t.col, offset[i] + k, t.value};
-      }
     }
   });
-  oneapi::tbb::parallel_sort(keyed.begin(), keyed.end());
+  std::vector<std::size_t>().swap(counts);
+  std::vector<std::size_t>().swap(offset);
 
-  // Runs of equal (row, col) become one entry; `first[k]` numbers the runs.
-  std::vector<std::size_t> is_first(total), run;
-  oneapi::tbb::parallel_for(Range(0, total, kGrainCheap), [&](const Range& r) {
-    for (std::size_t k = r.begin(); k != r.end(); ++k) is_first[k] = k == 0 || keyed[k].rc != keyed[k - 1].rc;
+  // 2. Stable counting sort by row: per-block row histograms, cursors, scatter. Within a row the
+  //    triplets keep their emission order.
+  const std::size_t block = (total + kBlocks - 1) / kBlocks;
+  std::vector<std::size_t> cursor(kBlocks * std::size_t{rows}, 0);
+  oneapi::tbb::parallel_for(Range(0, kBlocks, 1), [&](const Range& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b)
+      for (std::size_t k = b * block; k < std::min(total, (b + 1) * block); ++k) ++cursor[b * rows + emitted[k].row];
   });
-  exclusive_scan(is_first, run);
-  const std::size_t nnz = run.back();
+  std::vector<std::size_t> row_start(std::size_t{rows} + 1, 0);
+  oneapi::tbb::parallel_for(Range(0, rows, kGrainCheap), [&](const Range& r) {
+    for (std::size_t row = r.begin(); row != r.end(); ++row) {
+      std::size_t sum = 0;
+      for (std::size_t b = 0; b < kBlocks; ++b) {
+        const std::size_t c = cursor[b * rows + row];
+        cursor[b * rows + row] = sum;  // offset of block b inside the row, made absolute below
+        sum += c;
+      }
+      row_start[row + 1] = sum;
+    }
+  });
+  {
+    std::vector<std::size_t> per_row(row_start.begin() + 1, row_start.end());
+    exclusive_scan(per_row, row_start);
+  }
+  std::vector<Triplet> sorted(total);
+  oneapi::tbb::parallel_for(Range(0, kBlocks, 1), [&](const Range& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b)
+      for (std::size_t k = b * block; k < std::min(total, (b + 1) * block); ++k) {
+        const Triplet& t = emitted[k];
+        sorted[row_start[t.row] + cursor[b * rows + t.row]++] = t;
+      }
+  });
+  std::vector<Triplet>().swap(emitted);
+  std::vector<std::size_t>().swap(cursor);
 
+  // 3. Sort each row by column (stable: duplicates stay in emission order), count the distinct
+  //    columns, prefix-sum, and merge duplicates in that order.
+  std::vector<std::size_t> distinct(rows, 0);
+  oneapi::tbb::parallel_for(Range(0, rows, kGrainCheap / 8), [&](const Range& r) {
+    for (std::size_t row = r.begin(); row != r.end(); ++row) {
+      auto first = sorted.begin() + std::ptrdiff_t(row_start[row]), last = sorted.begin() + std::ptrdiff_t(row_start[row + 1]);
+      std::stable_sort(first, last, [](const Triplet& a, const Triplet& b) { return a.col < b.col; });
+      std::size_t n = 0;
+      for (auto it = first; it != last; ++it) n += it == first || it->col != (it - 1)->col;
+      distinct[row] = n;
+    }
+  });
   CsrMatrix m;
   m.rows = rows;
   m.cols = cols;
-  m.col.resize(nnz);
-  m.val.resize(nnz);
-  oneapi::tbb::parallel_for(Range(0, total, kGrainCheap), [&](const Range& r) {
-    for (std::size_t k = r.begin(); k != r.end(); ++k) {
-      if (!is_first[k]) continue;
-      double sum = keyed[k].value;
-      for (std::size_t j = k + 1; j < total && keyed[j].rc == keyed[k].rc; ++j) sum += keyed[j].value;
-      m.col[run[k]] = static_cast<index_t>(keyed[k].rc & 0xffffffffu);
-      m.val[run[k]] = sum;
+  exclusive_scan(distinct, m.row_ptr);
+  m.col.resize(m.row_ptr.back());
+  m.val.resize(m.row_ptr.back());
+  oneapi::tbb::parallel_for(Range(0, rows, kGrainCheap / 8), [&](const Range& r) {
+    for (std::size_t row = r.begin(); row != r.end(); ++row) {
+      std::size_t out = m.row_ptr[row];
+      for (std::size_t k = row_start[row]; k < row_start[row + 1]; ++k) {
+        if (k > row_start[row] && sorted[k].col == sorted[k - 1].col) {
+          m.val[out - 1] += sorted[k].value;
+        } else {
+          m.col[out] = sorted[k].col;
+          m.val[out] = sorted[k].value;
+          ++out;
+        }
+      }
     }
   });
-  // Row starts: the first entry whose row is >= r, found by binary search over the runs.
-  m.row_ptr.resize(std::size_t{rows} + 1);
-  std::vector<index_t> entry_row(nnz);
-  oneapi::tbb::parallel_for(Range(0, total, kGrainCheap), [&](const Range& r) {
-    for (std::size_t k = r.begin(); k != r.end(); ++k)
-      if (is_first[k]) entry_row[run[k]] = static_cast<index_t>(keyed[k].rc >> 32);
-  });
-  oneapi::tbb::parallel_for(Range(0, std::size_t{rows} + 1, kGrainCheap), [&](const Range& r) {
-    for (std::size_t row = r.begin(); row != r.end(); ++row)
-      m.row_ptr[row] = static_cast<std::size_t>(
-          std::lower_bound(entry_row.begin(), entry_row.end(), static_cast<index_t>(std::min<std::size_t>(row, rows))) -
-          entry_row.begin());
-  });
-  m.row_ptr[rows] = nnz;
   return m;
 }
 

@@ -1,6 +1,8 @@
 /// Parallel, lock-free, deterministic assembly of a CSR matrix from per-item contributions:
-/// count per item, prefix-sum, fill triplets, sort by (row, col, emission order), merge
-/// duplicates in that order. The same items give the same bits at any thread count.
+/// count per item, prefix-sum, fill triplets; a stable counting sort by row (per-block
+/// histograms, prefix sums, per-row cursors); sort each row by column, merge duplicates in
+/// emission order. The same items give the same bits at any thread count. About 32 B of
+/// scratch per triplet.
 #pragma once
 #include <cstddef>
 #include <span>
