@@ -62,7 +62,8 @@ int info_volume(const std::filesystem::path& path, std::ostream& out) {
   print_box(out, bounding_box(m.points));
   out << fmt::format("average edge:     {:.6g}\n", average_edge_length(m));
   const CellVolumeCensus census = census_cell_volumes(m);
-  out << fmt::format("volume:           {:.10g}\n", census.total_volume);
+  out << fmt::format("volume:           {:.10g}{}\n", census.total_volume,
+                     m.num_cells() != m.tets.size() ? " (non-planar quad faces fanned from their centroids)" : "");
   if (m.num_cells() == 0) out << "warning:          the mesh has no cells\n";
   if (census.nonpositive && m.num_cells() != m.tets.size())
     out << fmt::format("non-positive:     {} cells (first: {} {})\n", census.nonpositive, cell_info(census.first_type).name,
@@ -86,8 +87,8 @@ int info_volume(const std::filesystem::path& path, std::ostream& out) {
       print_surface_check(out, c, "boundary:", b.surface.tris.size());
       out << fmt::format("  enclosed volume: {:.10g}\n", c.signed_volume);
     }
-    out << fmt::format("unused vertices:  {}\n", count_unreferenced_vertices(tm));
   }
+  out << fmt::format("unused vertices:  {}\n", count_unreferenced_vertices(m));
   return 0;
 }
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <oneapi/tbb/parallel_reduce.h>
 
+#include <algorithm>
+
 #include <oneapi/tbb/parallel_sort.h>
 
 #include "detail/edge_keys.h"
@@ -44,6 +46,14 @@ TetMesh to_tet_mesh(const HexDomMesh& mesh) {
   t.points = mesh.points;
   t.tets = mesh.tets;
   return t;
+}
+
+std::size_t count_unreferenced_vertices(const HexDomMesh& mesh) {
+  std::vector<std::uint8_t> used(mesh.points.size(), 0);
+  for (CellType type : kAllCellTypes)
+    for (std::size_t i = 0; i < mesh.num_cells(type); ++i)
+      for (index_t v : mesh.cell(type, i)) used[v] = 1;
+  return static_cast<std::size_t>(std::count(used.begin(), used.end(), std::uint8_t{0}));
 }
 
 double average_edge_length(const HexDomMesh& mesh) {

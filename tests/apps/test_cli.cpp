@@ -95,6 +95,14 @@ TEST_F(Cli, InfoCountsInvertedAndDegenerateTets) {
   EXPECT_NE(r.out.find("first inverted:   tetrahedron 5"), std::string::npos) << r.out;
 }
 
+TEST_F(Cli, InfoCountsVerticesUsedByAnyCellType) {
+  io::write_medit(dir / "hexes.mesh", datasets::make_hex_grid(2, 2, 2), {});
+  CliRun r = run({"info", path("hexes.mesh")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("hexahedra:        8"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("unused vertices:  0"), std::string::npos) << r.out;
+}
+
 TEST_F(Cli, InfoOnASurface) {
   CliRun r = run({"info", write_box_off()});
   ASSERT_EQ(r.code, 0) << r.err;
