@@ -56,6 +56,14 @@ MeshEdges build_mesh_edges(const TetMesh& mesh) {
   return m;
 }
 
+double mean_edge_length(const MeshEdges& edges, std::span<const Vec3> points) {
+  if (edges.edges.empty()) return 0.0;
+  const double sum = deterministic_sum(edges.edges.size(), 0.0, [&](std::size_t e) {
+    return (points[edges.edges[e][0]] - points[edges.edges[e][1]]).norm();
+  });
+  return sum / static_cast<double>(edges.edges.size());
+}
+
 std::vector<EdgeId> tet_edge_ids(const TetMesh& mesh, const MeshEdges& edges) {
   std::vector<EdgeId> ids(6 * mesh.tets.size());
   oneapi::tbb::parallel_for(Range(0, mesh.tets.size(), kGrainCheap), [&](const Range& r) {

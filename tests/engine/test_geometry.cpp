@@ -5,6 +5,7 @@
 
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/geometry.h"
+#include "hexflow/engine/mesh_edges.h"
 #include "hexflow/engine/tet_mesh.h"
 
 namespace hexflow {
@@ -55,6 +56,10 @@ TEST(Geometry, UniqueEdgesAndAverageEdgeLengthOfOneKuhnCube) {
   EXPECT_EQ(count_unique_edges(m), 19u);
   EXPECT_NEAR(average_edge_length(m), 2.0 * (12 + 6 * std::sqrt(2.0) + std::sqrt(3.0)) / 19, 1e-14);
   EXPECT_DOUBLE_EQ(total_volume(m), 8.0);
+  // The same mean from the edge structure.
+  const TetMesh g = datasets::make_structured_grid(3, 2, 4, 0.7);
+  EXPECT_NEAR(mean_edge_length(build_mesh_edges(g), g.points), average_edge_length(g), 1e-14);
+  EXPECT_EQ(build_mesh_edges(g).edges.size(), count_unique_edges(g));
 }
 
 TEST(Geometry, ClassifyAndReorientTets) {

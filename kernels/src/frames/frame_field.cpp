@@ -91,7 +91,7 @@ class FrameOperator final : public LinearOperator {
   double mu_ = 0;
 };
 
-std::vector<double> vertex_sizes(const TetMesh& mesh, const FrameFieldParams& p) {
+std::vector<double> vertex_sizes(const TetMesh& mesh, const MeshEdges& edges, const FrameFieldParams& p) {
   std::vector<double> h;
   if (!p.vertex_size.empty()) {
     if (p.vertex_size.size() != mesh.points.size())
@@ -99,7 +99,7 @@ std::vector<double> vertex_sizes(const TetMesh& mesh, const FrameFieldParams& p)
                        std::to_string(mesh.points.size()) + " vertices");
     h = p.vertex_size;
   } else {
-    h.assign(mesh.points.size(), p.size > 0 ? p.size : average_edge_length(mesh));
+    h.assign(mesh.points.size(), p.size > 0 ? p.size : mean_edge_length(edges, mesh.points));
   }
   for (std::size_t v = 0; v < h.size(); ++v)
     if (!(h[v] > 0) || !std::isfinite(h[v]))
@@ -112,8 +112,8 @@ std::vector<double> vertex_sizes(const TetMesh& mesh, const FrameFieldParams& p)
 FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& adjacency, const FrameFieldParams& p) {
   const std::size_t nv = mesh.points.size();
   FrameFieldResult res;
-  res.size = vertex_sizes(mesh, p);
   const MeshEdges edges = build_mesh_edges(mesh);
+  res.size = vertex_sizes(mesh, edges, p);
   detail::BoundaryFrames bf = detail::classify_boundary(mesh, adjacency, p.feature_cos);
   res.kind = bf.kind;
 

@@ -1,6 +1,7 @@
 /// MeshEdges: the unique edges of a tet mesh (sorted, i < j) and the edges around each vertex.
 #pragma once
 #include <array>
+#include <span>
 #include <vector>
 
 #include "hexflow/engine/tet_mesh.h"
@@ -25,6 +26,10 @@ struct MeshEdges {
 
 /// Built with a parallel sort of the 6 #T tet edges; deterministic.
 MeshEdges build_mesh_edges(const TetMesh& mesh);
+
+/// Mean length of the edges (each unique edge once): the same value as
+/// average_edge_length(mesh), without sorting the tet edges again.
+double mean_edge_length(const MeshEdges& edges, std::span<const Vec3> points);
 
 /// The 6 edge ids of each tet, in kTetEdges order (6 #T).
 std::vector<EdgeId> tet_edge_ids(const TetMesh& mesh, const MeshEdges& edges);
