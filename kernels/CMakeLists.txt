@@ -1,7 +1,11 @@
 # hexflow_kernels: the stage algorithms. Depends on hexflow_engine; TetGen is private to the adapter.
 include(${CMAKE_CURRENT_SOURCE_DIR}/src/recombine/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/src/pointset/sources.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/src/remesh/sources.cmake)
 add_library(hexflow_kernels
   ${HEXFLOW_RECOMBINE_SOURCES}
+  ${HEXFLOW_POINTSET_SOURCES}
+  ${HEXFLOW_REMESH_SOURCES}
   src/tetgen/tetgen_adapter.cpp
   src/tetgen/tetrahedralize.cpp
   src/sparse/csr_assembly.cpp

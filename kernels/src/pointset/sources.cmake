@@ -1,0 +1,3 @@
+# Sources of the point-set kernels (curl correction, PGP, extraction).
+set(HEXFLOW_POINTSET_SOURCES
+)
