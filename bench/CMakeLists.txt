@@ -10,3 +10,7 @@ hexflow_set_warnings(hexflow-bench-core)
 add_executable(bm_frame_field micro/bm_frame_field.cpp)
 target_link_libraries(bm_frame_field PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
 hexflow_set_warnings(bm_frame_field)
+
+add_executable(bm_remesh micro/bm_remesh.cpp)
+target_link_libraries(bm_remesh PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
+hexflow_set_warnings(bm_remesh)

@@ -10,6 +10,7 @@ add_library(hexflow_engine
   src/hexdom_mesh.cpp
   src/mesh_edges.cpp
   src/aabb_tree.cpp
+  src/aabb_queries.cpp
   src/self_intersection.cpp
   src/io/atomic_file.cpp
   src/io/format.cpp

@@ -1,5 +1,6 @@
 #include "tetgen_adapter.h"
 
+#include <limits>
 #include <mutex>
 #include <string>
 
@@ -29,7 +30,66 @@ std::mutex& tetgen_mutex() {
     default: throw InternalError("TetGen failed with code " + std::to_string(code), std::source_location::current());
   }
 }
+
+void fill_points(tetgenio& in, const std::vector<Vec3>& points) {
+  in.firstnumber = 0;
+  in.numberofpoints = static_cast<int>(points.size());
+  in.pointlist = new REAL[3 * points.size()];
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int d = 0; d < 3; ++d) in.pointlist[3 * i + d] = points[i][d];
+}
+
 }  // namespace
+
+// TetGen asserts (aborts) on a flat bounding box and fails on coplanar points: refuse both
+// first. Exact orient3d against a non-collinear triple finds any off-plane point.
+bool points_span_3d(const std::vector<Vec3>& points) {
+  if (points.empty()) return false;
+  const Vec3& a = points[0];
+  std::size_t ib = 0, ic = 0;
+  for (std::size_t i = 1; i < points.size() && !ib; ++i)
+    if (points[i] != a) ib = i;
+  if (!ib) return false;
+  for (std::size_t i = 1; i < points.size() && !ic; ++i)
+    if ((points[ib] - a).cross(points[i] - a).squaredNorm() > 0) ic = i;
+  if (!ic) return false;
+  for (const Vec3& p : points)
+    if (orient3d(a, points[ib], points[ic], p) != 0) return (bounding_box(points).extent().array() > 0).all();
+  return false;
+}
+
+std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points) {
+  if (points.size() < 4) throw GeometryError("a Delaunay tetrahedralization needs at least 4 points");
+  if (points.size() > static_cast<std::size_t>(std::numeric_limits<int>::max() / 3))
+    throw GeometryError("too many points for TetGen");
+  if (!points_span_3d(points)) throw GeometryError("the points are coplanar: they have no Delaunay tetrahedralization");
+  tetgenio in, out;
+  fill_points(in, points);  // tetgenio's destructor delete[]s the list
+  std::string sw = "QJ";
+  {
+    std::lock_guard<std::mutex> lock(tetgen_mutex());
+    try {
+      tetrahedralize(sw.data(), &in, &out);
+    } catch (int code) {
+      if (code == 10 || code == 4) throw GeometryError("the points are degenerate (all coplanar?): no Delaunay tetrahedra");
+      rethrow_tetgen(code);
+    }
+  }
+  if (out.numberoftetrahedra > 0 && out.numberofcorners != 4)
+    throw InternalError("TetGen returned non-linear tets", std::source_location::current());
+  if (out.numberofpoints != in.numberofpoints)
+    throw InternalError("TetGen changed the point count of a Delaunay run", std::source_location::current());
+  std::vector<Tet> tets(static_cast<std::size_t>(out.numberoftetrahedra));
+  const int base = out.firstnumber;
+  for (std::size_t t = 0; t < tets.size(); ++t)
+    for (std::size_t k = 0; k < 4; ++k) {
+      const int v = out.tetrahedronlist[4 * t + k] - base;
+      if (v < 0 || v >= out.numberofpoints)
+        throw InternalError("TetGen returned an out-of-range vertex", std::source_location::current());
+      tets[t][k] = static_cast<index_t>(v);
+    }
+  return tets;
+}
 
 TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches) {
   tetgenio in, out;

@@ -18,4 +18,13 @@ struct TetgenRun {
 /// global state in its predicates, so calls never overlap.
 TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches);
 
+/// Whether the points span 3-D (exact: some point is off the plane of a non-collinear triple).
+bool points_span_3d(const std::vector<Vec3>& points);
+
+/// Delaunay tetrahedralization of a point set (no -p; switches "QJ": quiet, keep every input
+/// point so that tet vertices are input indices; duplicated points stay unreferenced). Exact
+/// predicates with symbolic perturbation choose among co-spherical configurations, so the
+/// result is a deterministic function of the points. Serialized like run_tetgen_plc.
+std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points);
+
 }  // namespace hexflow::kernels::detail

@@ -1,0 +1,258 @@
+#include "hexflow/kernels/remesh/remesh.h"
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_reduce.h>
+#include <oneapi/tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "hexflow/engine/aabb_queries.h"
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/parallel.h"
+#include "hexflow/engine/self_intersection.h"
+#include "../tetgen/tetgen_adapter.h"
+#include "restricted_delaunay.h"
+#include "solid_classifier.h"
+#include "spacing_grid.h"
+#include "surface_samples.h"
+
+namespace hexflow::kernels {
+
+namespace {
+using detail::RestrictedDelaunay;
+using detail::SolidClassifier;
+
+constexpr std::size_t kGrainQuery = 256;  // closest-point queries per task
+// Jitter of the seeds for the Delaunay combinatorics (x h): far above rounding noise, far below
+// any distance that matters.
+constexpr double kJitter = 1e-6;
+
+// Distance from every point to a triangle set, in parallel (each slot written by one task).
+std::vector<double> distances(const std::vector<Vec3>& queries, const TriangleBvh& tree) {
+  std::vector<double> d(queries.size());
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, queries.size(), kGrainQuery),
+                            [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i)
+                                d[i] = std::sqrt(tree.closest_point(queries[i]).sq_dist);
+                            });
+  return d;
+}
+
+// Max is exact and order-free, so a plain parallel reduction is deterministic.
+double max_of(const std::vector<double>& v) {
+  return oneapi::tbb::parallel_reduce(
+      oneapi::tbb::blocked_range<std::size_t>(0, v.size(), kGrainCheap), 0.0,
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r, double m) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) m = std::max(m, v[i]);
+        return m;
+      },
+      [](double a, double b) { return std::max(a, b); });
+}
+
+// dist1: the border sampled at epsilon, measured against dT.
+double border_to_surface(const std::vector<Vec3>& seeds, const std::vector<Tri>& tris, const SolidClassifier& solid,
+                         double spacing) {
+  if (tris.empty()) return 0;
+  return max_of(distances(detail::sample_triangles(seeds, tris, spacing), solid.tree()));
+}
+
+HausdorffDistances relative(double d1, double d2, double diagonal) {
+  return {d1, d2, d1 / diagonal, d2 / diagonal};
+}
+
+// One repair point per manifold defect: the surface Delaunay ball centre of its restricted
+// facet with the largest ball (the one farthest from every seed), then a spacing filter.
+std::vector<Vec3> repair_points(const RestrictedDelaunay& rdt, const std::vector<Vec3>& seeds,
+                                const std::vector<detail::ManifoldDefect>& defects, const SolidClassifier& solid,
+                                double min_radius, double spacing) {
+  struct Candidate {
+    double radius;
+    std::size_t order;
+    Vec3 point;
+  };
+  std::vector<Candidate> cand(defects.size());
+  oneapi::tbb::parallel_for(std::size_t{0}, defects.size(), [&](std::size_t d) {
+    Candidate best{-1, d, Vec3::Zero()};
+    for (index_t t : defects[d].tris) {
+      const Vec3 x = detail::dual_crossing(rdt, t, solid);
+      double r = std::numeric_limits<double>::infinity();
+      for (index_t v : rdt.tris[t]) r = std::min(r, (x - seeds[v]).norm());
+      if (r > best.radius) best = {r, d, x};
+    }
+    cand[d] = best;
+  });
+  std::sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) {
+    return a.radius != b.radius ? a.radius > b.radius : a.order < b.order;
+  });
+  detail::SpacingGrid grid(spacing);
+  std::vector<Vec3> out;
+  for (const Candidate& c : cand) {
+    if (!(c.radius > min_radius) || !grid.far_from_all(c.point)) continue;
+    grid.insert(c.point);
+    out.push_back(c.point);
+  }
+  return out;
+}
+
+void validate(const RemeshInput& in, const RemeshParams& p) {
+  if (in.boundary.tris.empty()) throw GeometryError("the boundary surface has no triangles");
+  if (in.points.empty()) throw GeometryError("the point set is empty");
+  if (!in.on_boundary.empty() && in.on_boundary.size() != in.points.size())
+    throw GeometryError("on_boundary has " + std::to_string(in.on_boundary.size()) + " flags for " +
+                        std::to_string(in.points.size()) + " points");
+  if (const std::size_t v = first_out_of_range(in.points); v < in.points.size())
+    throw GeometryError("point " + std::to_string(v) + " has a coordinate that is not finite or beyond +-1e100");
+  if (const std::size_t v = first_out_of_range(in.boundary.points); v < in.boundary.points.size())
+    throw GeometryError("boundary vertex " + std::to_string(v) + " has a coordinate that is not finite or beyond +-1e100");
+  const SurfaceCheck check = check_surface(in.boundary);
+  if (!check.is_closed_solid_boundary())
+    throw GeometryError("the boundary does not bound a solid: " + check.first_problem());
+  if (!(check.signed_volume > 0)) throw GeometryError("the boundary is oriented inwards (negative volume)");
+  if (!(p.epsilon > 0) || !(p.batch_spacing > 0) || !(p.repair_spacing > 0) || p.max_rounds < 1 ||
+      p.max_repair_rounds < 0)
+    throw GeometryError("remesh parameters must be positive (epsilon, batch_spacing, repair_spacing, max_rounds)");
+}
+}  // namespace
+
+RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) {
+  validate(in, params);
+  RemeshResult res;
+  res.h = params.h > 0 ? params.h : average_edge_length(in.boundary);
+  if (!(res.h > 0) || !std::isfinite(res.h)) throw GeometryError("cannot derive a positive h from the boundary");
+  res.epsilon = params.epsilon * res.h;
+  res.bbox_diagonal = bounding_box(in.boundary.points).diagonal();
+  res.num_input_points = in.points.size();
+  const SolidClassifier solid(in.boundary);
+
+  // Seeds: the boundary points of P (given, or tagged by distance), in point order.
+  res.on_boundary.assign(in.points.begin() == in.points.end() ? 0 : in.points.size(), 0);
+  if (!in.on_boundary.empty()) {
+    for (std::size_t i = 0; i < in.points.size(); ++i) res.on_boundary[i] = in.on_boundary[i] ? 1 : 0;
+  } else {
+    const double tol = params.boundary_tolerance * res.h;
+    oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, in.points.size(), kGrainQuery),
+                              [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+                                for (std::size_t i = r.begin(); i != r.end(); ++i)
+                                  res.on_boundary[i] = solid.distance(in.points[i]) <= tol ? 1 : 0;
+                              });
+  }
+  // Exact duplicates would become two jittered seeds 1e-6 h apart: keep the first of each.
+  {
+    std::vector<index_t> ids;
+    for (std::size_t i = 0; i < in.points.size(); ++i)
+      if (res.on_boundary[i]) ids.push_back(static_cast<index_t>(i));
+    auto lex = [&](index_t a, index_t b) {
+      const Vec3 &p = in.points[a], &q = in.points[b];
+      return p.x() != q.x() ? p.x() < q.x() : p.y() != q.y() ? p.y() < q.y() : p.z() != q.z() ? p.z() < q.z() : a < b;
+    };
+    oneapi::tbb::parallel_sort(ids.begin(), ids.end(), lex);
+    for (std::size_t k = 1; k < ids.size(); ++k)
+      if (in.points[ids[k]] == in.points[ids[k - 1]]) {
+        // ids[k-1] has the smaller index among equal points (sorted by index last).
+        res.on_boundary[ids[k]] = 0;
+        ++res.duplicate_points;
+      }
+  }
+  std::vector<Vec3> seeds;
+  std::vector<index_t> seed_id;  // seed -> point id in border.points
+  for (std::size_t i = 0; i < in.points.size(); ++i)
+    if (res.on_boundary[i]) {
+      seeds.push_back(in.points[i]);
+      seed_id.push_back(static_cast<index_t>(i));
+    }
+  res.boundary_points = seeds.size();
+  if (seeds.empty()) throw GeometryError("none of the points lies on the boundary: nothing to remesh it with");
+  if (seeds.size() < 4)
+    throw GeometryError("only " + std::to_string(seeds.size()) + " points lie on the boundary (4 or more are needed)");
+  if (!detail::points_span_3d(seeds))
+    throw GeometryError("the boundary points are coplanar: they cannot span the boundary of a solid");
+
+  res.border.points.assign(in.points.begin(), in.points.end());
+  auto add_seed = [&](const Vec3& x) {
+    seed_id.push_back(checked_index(res.border.points.size(), "remesh points"));
+    seeds.push_back(x);
+    res.border.points.push_back(x);
+    res.on_boundary.push_back(1);
+  };
+
+  const std::vector<Vec3> samples = detail::sample_triangles(in.boundary.points, in.boundary.tris, res.epsilon);
+  res.samples = samples.size();
+  const double batch = params.batch_spacing * res.h;
+  int refine_rounds = 0, repair_rounds = 0;
+  RestrictedDelaunay rdt;
+  double dist2 = 0;
+  for (;;) {
+    rdt = detail::restricted_delaunay(seeds, solid, kJitter * res.h);
+    ++res.rounds;
+    const TriangleBvh tree(seeds, rdt.tris);
+    const std::vector<double> d = distances(samples, tree);
+    dist2 = max_of(d);
+    if (res.rounds == 1) {
+      res.initial_triangles = rdt.tris.size();
+      res.before = relative(border_to_surface(seeds, rdt.tris, solid, res.epsilon), dist2, res.bbox_diagonal);
+    }
+    // A non-manifold spot is repaired before anything else: the surface must be valid.
+    const std::vector<detail::ManifoldDefect> defects = detail::find_manifold_defects(rdt.tris, seeds.size());
+    if (!defects.empty()) {
+      if (repair_rounds == params.max_repair_rounds)
+        throw GeometryError("the restricted Delaunay surface is still not manifold after " +
+                            std::to_string(repair_rounds) + " repair rounds (" + std::to_string(defects.size()) +
+                            " non-manifold edges or vertices; the boundary points are too sparse near thin parts "
+                            "or sharp features)");
+      const std::vector<Vec3> pts = repair_points(rdt, seeds, defects, solid, 1e-3 * res.h, params.repair_spacing * res.h);
+      if (pts.empty())
+        throw GeometryError("the restricted Delaunay surface has " + std::to_string(defects.size()) +
+                            " non-manifold edges or vertices that no point insertion can repair");
+      for (const Vec3& x : pts) add_seed(x);
+      res.repair_points += pts.size();
+      res.repaired_defects += defects.size();
+      ++repair_rounds;
+      continue;
+    }
+    if (dist2 <= res.epsilon) {
+      res.converged = true;
+      break;
+    }
+    if (refine_rounds == params.max_rounds) break;
+    // Algorithm 1: the farthest samples first, at least epsilon' apart within a batch.
+    std::vector<index_t> far;
+    for (std::size_t i = 0; i < d.size(); ++i)
+      if (d[i] > res.epsilon) far.push_back(static_cast<index_t>(i));
+    oneapi::tbb::parallel_sort(far.begin(), far.end(), [&](index_t a, index_t b) { return d[a] != d[b] ? d[a] > d[b] : a < b; });
+    detail::SpacingGrid grid(batch);
+    std::size_t added = 0;
+    for (index_t i : far) {
+      if (!grid.far_from_all(samples[i])) continue;
+      grid.insert(samples[i]);
+      add_seed(samples[i]);
+      ++added;
+    }
+    res.refinement_points += added;
+    ++refine_rounds;
+  }
+
+  // Final border over point ids, checked: never hand back a surface TetGen would refuse.
+  res.border.tris.resize(rdt.tris.size());
+  std::vector<std::uint8_t> used(seeds.size(), 0);
+  for (std::size_t t = 0; t < rdt.tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      res.border.tris[t][k] = seed_id[rdt.tris[t][k]];
+      used[rdt.tris[t][k]] = 1;
+    }
+  res.unused_seeds = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
+  res.triangles = res.border.tris.size();
+  res.after = relative(border_to_surface(seeds, rdt.tris, solid, res.epsilon), dist2, res.bbox_diagonal);
+  const SurfaceCheck check = check_surface(res.border);
+  if (!check.is_closed_solid_boundary())
+    throw GeometryError("the remeshed boundary is not a valid solid boundary: " + check.first_problem());
+  if (!(check.signed_volume > 0)) throw GeometryError("the remeshed boundary encloses no volume");
+  const SelfIntersections si = find_self_intersections(res.border);
+  if (si.count)
+    throw GeometryError("the remeshed boundary intersects itself (" + std::to_string(si.count) + " triangle pairs)");
+  return res;
+}
+
+}  // namespace hexflow::kernels

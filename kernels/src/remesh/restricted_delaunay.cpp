@@ -1,0 +1,185 @@
+#include "restricted_delaunay.h"
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "../tetgen/tetgen_adapter.h"
+#include "hexflow/engine/cell_tables.h"
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/parallel.h"
+#include "hexflow/engine/tet_adjacency.h"
+
+namespace hexflow::kernels::detail {
+
+namespace {
+// Circumcentre of a tet; non-finite only for an exactly flat tet, which a Delaunay
+// tetrahedralization does not contain.
+Vec3 circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const Vec3 u = b - a, v = c - a, w = d - a;
+  const double det = 2.0 * u.dot(v.cross(w));
+  return a + (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u) + w.squaredNorm() * u.cross(v)) / det;
+}
+
+constexpr std::size_t kGrainQuery = 256;  // closest-point queries per task
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+}  // namespace
+
+Vec3 jitter_offset(std::uint64_t i, double amplitude) {
+  Vec3 d;
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    // 53 random bits -> [-1, 1) exactly, the same on every platform.
+    const double u = static_cast<double>(splitmix64(3 * i + k) >> 11) * 0x1.0p-52 - 1.0;
+    d[static_cast<Eigen::Index>(k)] = amplitude * u;
+  }
+  return d;
+}
+
+RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const SolidClassifier& solid, double jitter) {
+  RestrictedDelaunay r;
+  TetMesh del;
+  del.points.resize(original.size());
+  for (std::size_t i = 0; i < original.size(); ++i) del.points[i] = original[i] + jitter_offset(i, jitter);
+  const std::vector<Vec3>& seeds = del.points;
+  del.tets = run_tetgen_delaunay(seeds);
+  orient_tets_positive(del);
+  const std::size_t nt = del.tets.size();
+  r.centres.resize(nt);
+  r.inside.resize(nt);
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, nt, kGrainQuery),
+                            [&](const oneapi::tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                                const Tet& c = del.tets[t];
+                                Vec3 x = circumcentre(seeds[c[0]], seeds[c[1]], seeds[c[2]], seeds[c[3]]);
+                                // An unusable centre (flat tet within rounding) gets the centroid:
+                                // any single label per tet keeps the surface consistent.
+                                if (!x.allFinite())
+                                  x = 0.25 * (seeds[c[0]] + seeds[c[1]] + seeds[c[2]] + seeds[c[3]]);
+                                r.centres[t] = x;
+                                r.inside[t] = solid.inside(x) ? 1 : 0;
+                              }
+                            });
+  const TetAdjacency adj = build_tet_adjacency(del);
+  if (adj.num_nonmanifold_facets)
+    throw InternalError("TetGen's Delaunay tetrahedralization has non-manifold facets", std::source_location::current());
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!r.inside[t]) continue;
+    for (unsigned lf = 0; lf < 4; ++lf) {
+      const FacetId g = adj.opposite[facet_of(static_cast<TetId>(t), lf)];
+      const index_t other = g == kBorder ? kInvalid : tet_of(g);
+      if (other != kInvalid && r.inside[other]) continue;
+      const auto& fv = kTetFacetVerts[lf];
+      const Tet& c = del.tets[t];
+      r.tris.push_back({c[fv[0]], c[fv[1]], c[fv[2]]});
+      r.tri_inner.push_back(static_cast<index_t>(t));
+      r.tri_outer.push_back(other);
+    }
+  }
+  r.tets = std::move(del.tets);
+  r.points = std::move(del.points);
+  return r;
+}
+
+std::vector<ManifoldDefect> find_manifold_defects(const std::vector<Tri>& tris, std::size_t num_vertices) {
+  std::vector<ManifoldDefect> defects;
+  // Edges: sort (lo, hi, tri) and look for groups of other than two triangles.
+  struct EdgeUse {
+    index_t lo, hi, tri;
+  };
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * tris.size());
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const index_t a = tris[t][k], b = tris[t][(k + 1) % 3];
+      uses.push_back({std::min(a, b), std::max(a, b), static_cast<index_t>(t)});
+    }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.tri < y.tri;
+  });
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i;
+    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+    if (j - i != 2) {
+      ManifoldDefect d;
+      for (std::size_t k = i; k < j; ++k) d.tris.push_back(uses[k].tri);
+      defects.push_back(std::move(d));
+    }
+    i = j;
+  }
+  // Vertices: the triangles around v, joined through the edges they share at v, must form one
+  // fan. (vertex, tri) pairs sorted by vertex give each star.
+  std::vector<std::pair<index_t, index_t>> star;
+  star.reserve(3 * tris.size());
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    for (index_t v : tris[t]) {
+      HEXFLOW_ASSERT(v < num_vertices);
+      star.emplace_back(v, static_cast<index_t>(t));
+    }
+  std::sort(star.begin(), star.end());
+  std::vector<index_t> parent;
+  std::vector<std::pair<index_t, std::size_t>> spoke;  // (other vertex, local tri) around v
+  for (std::size_t i = 0; i < star.size();) {
+    std::size_t j = i;
+    while (j < star.size() && star[j].first == star[i].first) ++j;
+    const index_t v = star[i].first;
+    const std::size_t n = j - i;
+    parent.resize(n);
+    std::iota(parent.begin(), parent.end(), index_t{0});
+    auto find = [&](index_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    spoke.clear();
+    for (std::size_t k = 0; k < n; ++k)
+      for (index_t w : tris[star[i + k].second])
+        if (w != v) spoke.emplace_back(w, k);
+    std::sort(spoke.begin(), spoke.end());
+    for (std::size_t k = 1; k < spoke.size(); ++k)
+      if (spoke[k].first == spoke[k - 1].first) {
+        const index_t a = find(static_cast<index_t>(spoke[k].second)), b = find(static_cast<index_t>(spoke[k - 1].second));
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    std::size_t fans = 0;
+    for (std::size_t k = 0; k < n; ++k) fans += find(static_cast<index_t>(k)) == k;
+    if (fans > 1) {
+      ManifoldDefect d;
+      for (std::size_t k = 0; k < n; ++k) d.tris.push_back(star[i + k].second);
+      defects.push_back(std::move(d));
+    }
+    i = j;
+  }
+  return defects;
+}
+
+Vec3 dual_crossing(const RestrictedDelaunay& rdt, std::size_t i, const SolidClassifier& solid) {
+  const std::vector<Vec3>& seeds = rdt.points;
+  Vec3 in = rdt.centres[rdt.tri_inner[i]];
+  Vec3 out;
+  const BoundingBox& box = solid.bounds();
+  if (rdt.tri_outer[i] != kInvalid) {
+    out = rdt.centres[rdt.tri_outer[i]];
+  } else {
+    // Hull facet: the dual is a ray along the facet's outward normal; a point beyond the
+    // surface's bounding box is outside.
+    const Tri& f = rdt.tris[i];
+    const Vec3 n = triangle_area_vector(seeds[f[0]], seeds[f[1]], seeds[f[2]]).normalized();
+    const double reach = box.diagonal() + (in - 0.5 * (box.min + box.max)).norm();
+    out = in + 2 * reach * n;
+  }
+  // Bisection keeps in inside and out outside; 60 halvings exhaust double precision.
+  for (int it = 0; it < 60; ++it) {
+    const Vec3 mid = 0.5 * (in + out);
+    if (mid == in || mid == out) break;
+    (solid.inside(mid) ? in : out) = mid;
+  }
+  return solid.query(0.5 * (in + out)).point;
+}
+
+}  // namespace hexflow::kernels::detail

@@ -1,0 +1,15 @@
+/// detail: points on triangles at a given spacing (the sample set E of Algorithm 1).
+#pragma once
+#include <span>
+#include <vector>
+
+#include "hexflow/engine/geometry.h"
+
+namespace hexflow::kernels::detail {
+
+/// Per triangle, the barycentric grid with n = ceil(longest edge / spacing) subdivisions, so
+/// that neighbouring samples are at most `spacing` apart; the corners are emitted once per
+/// vertex (vertices first, then triangles in order). Deterministic order.
+std::vector<Vec3> sample_triangles(std::span<const Vec3> points, std::span<const Tri> tris, double spacing);
+
+}  // namespace hexflow::kernels::detail
