@@ -26,10 +26,11 @@ const Case& cylinder_case(std::int64_t n) {
   auto it = cache.find(n);
   if (it != cache.end()) return it->second;
   Case c;
-  c.h = std::cbrt(2 * M_PI / double(n));
+  // 2 / h an integer, so that both caps carry grid points.
+  c.h = 2 / std::round(2 / std::cbrt(2 * M_PI / double(n)));
   c.surface = datasets::make_model("cylinder", c.h).surface;
   const double r = 1 - 0.3 * c.h;
-  const long m = static_cast<long>(std::ceil(1 / c.h)), nz = static_cast<long>(std::floor(2 / c.h + 1e-9));
+  const long m = static_cast<long>(std::ceil(1 / c.h)), nz = std::lround(2 / c.h);
   for (long k = 0; k <= nz; ++k)
     for (long j = -m; j <= m; ++j)
       for (long i = -m; i <= m; ++i) {
@@ -50,6 +51,7 @@ void BM_RemeshBoundary(benchmark::State& state) {
   state.counters["added"] = double(r.refinement_points + r.repair_points);
   state.counters["repairs"] = double(r.repair_points);
   state.counters["rounds"] = double(r.rounds);
+  state.counters["samples"] = double(r.samples);
   state.counters["triangles"] = double(r.triangles);
   state.counters["dist2_rel"] = r.after.dist2_rel;
 }
