@@ -110,6 +110,22 @@ TEST(ConstrainedDelaunay, CylinderRemovesPointsNearTheBorder) {
   }
 }
 
+TEST(ConstrainedDelaunay, AcceptsARepairedTubeBorder) {
+  const double h = 0.25;
+  const TriSurface tube = datasets::make_model("tube", h).surface;
+  const std::vector<Vec3> pts = test::grid_points_where(bounding_box(tube.points), h, [&](const Vec3& p) {
+    const double r2 = p.x() * p.x() + p.y() * p.y();
+    return r2 < 0.95 * 0.95 && r2 > 0.55 * 0.55 && p.z() > -1e-12 && p.z() < 2 + 1e-12;
+  });
+  const auto r = kernels::remesh_boundary({tube, pts, {}}, RemeshParams{.h = h});
+  ASSERT_GT(r.repair_points, 0u);
+  const auto t = constrained_delaunay(r.border.points, r.border.tris, {.h = h});
+  EXPECT_EQ(classify_tets(t.mesh).inverted, 0u);
+  EXPECT_NEAR(total_volume(t.mesh), enclosed_volume(r.border), 1e-9 * enclosed_volume(r.border));
+  expect_border_in_mesh(t, r.border);
+  EXPECT_EQ(t.border_vertices + t.interior_points + t.removed_interior + t.removed_outside, r.border.points.size());
+}
+
 TEST(ConstrainedDelaunay, BadBordersAreRejected) {
   const TriSurface box = datasets::make_model("box", 0.5).surface;
   EXPECT_THROW(constrained_delaunay(box.points, {}, {}), GeometryError);

@@ -213,3 +213,35 @@ TEST(RemeshBoundary, BadInputsGiveClearErrors) {
 
 }  // namespace
 }  // namespace hexflow
+
+namespace hexflow {
+namespace {
+
+// A tube: concave inner wall, two curved walls without boundary points, thin (2 h) wall.
+TEST(RemeshBoundary, TubeWithoutWallPoints) {
+  const double h = 0.25;
+  const TriSurface tube = datasets::make_model("tube", h).surface;
+  const std::vector<Vec3> pts = test::grid_points_where(bounding_box(tube.points), h, [&](const Vec3& p) {
+    const double r2 = p.x() * p.x() + p.y() * p.y();
+    return r2 < 0.95 * 0.95 && r2 > 0.55 * 0.55 && p.z() > -1e-12 && p.z() < 2 + 1e-12;
+  });
+  const kernels::RemeshResult r = kernels::remesh_boundary({tube, pts, {}}, kernels::RemeshParams{.h = h});
+  expect_valid_border(r, "tube");
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.after.dist2, r.epsilon);
+  EXPECT_EQ(check_surface(r.border).components, 1u);
+  EXPECT_NEAR(enclosed_volume(r.border), enclosed_volume(tube), 0.05 * enclosed_volume(tube));
+  // This configuration exercises the manifold repair (35 points when written).
+  EXPECT_GT(r.repair_points, 0u);
+  EXPECT_GT(r.repaired_defects, 0u);
+  // Without repair rounds the same input cannot be made manifold: a clear error, no surface.
+  try {
+    kernels::remesh_boundary({tube, pts, {}}, kernels::RemeshParams{.h = h, .max_repair_rounds = 0});
+    ADD_FAILURE() << "expected GeometryError";
+  } catch (const GeometryError& e) {
+    EXPECT_NE(std::string(e.what()).find("not manifold"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hexflow

@@ -128,7 +128,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   const SolidClassifier solid(in.boundary);
 
   // Seeds: the boundary points of P (given, or tagged by distance), in point order.
-  res.on_boundary.assign(in.points.begin() == in.points.end() ? 0 : in.points.size(), 0);
+  res.on_boundary.assign(in.points.size(), 0);
   if (!in.on_boundary.empty()) {
     for (std::size_t i = 0; i < in.points.size(); ++i) res.on_boundary[i] = in.on_boundary[i] ? 1 : 0;
   } else {
