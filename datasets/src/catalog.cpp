@@ -1,5 +1,8 @@
 #include "hexflow/datasets/catalog.h"
 
+#include <limits>
+
+#include "hexflow/datasets/csg_parts.h"
 #include "hexflow/datasets/orthogonal_solid.h"
 #include "hexflow/datasets/primitives.h"
 #include "hexflow/engine/errors.h"
@@ -17,25 +20,43 @@ const std::vector<ModelInfo>& catalog() {
   return models;
 }
 
+const std::vector<ModelInfo>& all_models() {
+  static const std::vector<ModelInfo> models = [] {
+    std::vector<ModelInfo> v = catalog();
+    for (const auto& p : csg_parts()) v.push_back({p.name, p.description, p.default_size});
+    return v;
+  }();
+  return models;
+}
+
 std::string_view default_model() { return "lblock"; }
 
 ModelSurface make_model(std::string_view name, double size) {
   const ModelInfo* info = nullptr;
-  for (const auto& m : catalog())
+  for (const auto& m : all_models())
     if (m.name == name) info = &m;
   if (!info) {
     std::string names;
-    for (const auto& m : catalog()) names += (names.empty() ? "" : ", ") + m.name;
+    for (const auto& m : all_models()) names += (names.empty() ? "" : ", ") + m.name;
     throw UsageError("unknown model '" + std::string(name) + "' (catalog: " + names + ")");
   }
   const double h = size > 0 ? size : info->default_size;
   ModelSurface out;
+  if (const CsgPartInfo* part = find_csg_part(name)) {
+    CsgSurface csg = make_csg_surface(name, h);
+    out.surface = std::move(csg.surface);
+    out.exact_volume = out.exact_area = std::numeric_limits<double>::quiet_NaN();
+    out.reference_volume = part->volume_at(csg.voxel);
+    out.voxel = csg.voxel;
+    return out;
+  }
   if (name == "cylinder" || name == "tube") {
     const CylinderSpec spec{1, 2, name == "tube" ? 0.5 : 0};
     out.surface = cylinder_surface(spec, h);
     const FacetedMeasures m = cylinder_measures(spec, h);
     out.exact_volume = m.volume;
     out.exact_area = m.area;
+    out.reference_volume = out.exact_volume;
     return out;
   }
   OrthogonalSolid solid;
@@ -53,6 +74,7 @@ ModelSurface make_model(std::string_view name, double size) {
     out.exact_area = 2 * 8 + 12 + 4;  // top/bottom, outer walls, hole walls
   }
   out.surface = orthogonal_solid_surface(solid, h);
+  out.reference_volume = out.exact_volume;
   return out;
 }
 
