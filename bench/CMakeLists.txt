@@ -14,3 +14,7 @@ hexflow_set_warnings(bm_frame_field)
 add_executable(bm_remesh micro/bm_remesh.cpp)
 target_link_libraries(bm_remesh PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
 hexflow_set_warnings(bm_remesh)
+
+add_executable(bm_datasets micro/bm_datasets.cpp)
+target_link_libraries(bm_datasets PRIVATE hexflow::datasets benchmark::benchmark TBB::tbb)
+hexflow_set_warnings(bm_datasets)
