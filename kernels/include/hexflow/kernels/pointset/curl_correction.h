@@ -1,0 +1,50 @@
+/// Curl correction (paper §2.4, algorithms.md §4): the minimum-norm per-edge corrections c_ij
+/// that make g + c closed around every FF-regular triangle and tangent to the boundary, then
+/// clamped to at most gamma |g_ij| per edge.
+///
+/// Solved as CGNE: c = -A^T y with (A A^T) y = A g, by our Jacobi-preconditioned parallel CG on
+/// a matrix-free operator (A's closure rows are signed permutations, so only the triangle list
+/// and the per-edge incidences are stored). A A^T is only semi-definite (the four closure rows
+/// of a tet sum to zero), but the right-hand side A g lies in its range, so CG converges to the
+/// minimum-norm solution.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "hexflow/kernels/pointset/edge_transport.h"
+#include "hexflow/kernels/pointset/mesh_triangles.h"
+
+namespace hexflow::kernels {
+
+struct CurlCorrectionParams {
+  double gamma = 0.35;       ///< max |c_ij| / |g_ij|; 0 turns the correction off
+  double tolerance = 1e-6;   ///< relative residual of the CG solve
+  int max_iterations = 3000;
+  /// A boundary face constrains the frame axis within acos(aligned_cos) of its normal.
+  double aligned_cos = 0.9238795325112867;  // cos(pi/8), as the PGP locks
+};
+
+struct CurlCorrectionResult {
+  std::vector<Vec3> correction;   ///< c_ij per edge (i < j), after the clamp
+  std::size_t closure_rows = 0;   ///< 3 per FF-regular triangle
+  std::size_t boundary_rows = 0;  ///< one per (boundary edge, frame axis along a face normal)
+  std::size_t clamped_edges = 0;  ///< edges whose correction the gamma clamp shortened
+  double curl_before = 0;         ///< |A g| (root of the summed squared closure/boundary defects)
+  double residual_solved = 0;     ///< |A (g + c)| / |A g| of the unclamped solution
+  double residual_clamped = 0;    ///< |A (g + c)| / |A g| after the clamp
+  int iterations = 0;
+  bool converged = false;
+};
+
+/// `ff_singular` flags the triangles excluded from the closure rows (ff_singular_triangles).
+CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const MeshEdges& edges,
+                                             const MeshTriangles& tris, const FrameInput& frames,
+                                             const EdgeTransport& transport,
+                                             const std::vector<std::uint8_t>& ff_singular,
+                                             const CurlCorrectionParams& params);
+
+/// g_ij += c_ij for every edge.
+void apply_curl_correction(EdgeTransport& transport, const CurlCorrectionResult& correction);
+
+}  // namespace hexflow::kernels

@@ -1,0 +1,230 @@
+#include "hexflow/kernels/pointset/pgp.h"
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <string>
+
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/parallel.h"
+#include "hexflow/kernels/sparse/csr_assembly.h"
+#include "hexflow/kernels/sparse/pcg.h"
+
+namespace hexflow::kernels {
+
+namespace {
+
+using Range = oneapi::tbb::blocked_range<std::size_t>;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+// The connection pattern: entry (p, q) for p = (i, d), q = (j, r) and its transpose, one per
+// edge and axis. The CSR value is the id of the contribution, 2 (3 e + d) + transposed, so
+// the coefficients can be rebuilt exactly once the kernel has sorted the rows (no (p, q) pair
+// occurs twice: d -> r is a permutation and distinct edges have distinct other ends).
+class ConnectionSource final : public TripletSource {
+ public:
+  ConnectionSource(const MeshEdges& e, const EdgeTransport& t) : e_(e), t_(t) {}
+  std::size_t num_items() const override { return e_.edges.size(); }
+  std::size_t count(std::size_t) const override { return 6; }
+  void emit(std::size_t e, std::span<Triplet> out) const override {
+    const auto [i, j] = e_.edges[e];
+    const CubeRotation r = t_.rotation[e];
+    for (unsigned d = 0; d < 3; ++d) {
+      const index_t p = 3 * i + d, q = 3 * j + r.perm()[d];
+      const double id = static_cast<double>(2 * (3 * e + d));
+      out[2 * d] = {p, q, id};
+      out[2 * d + 1] = {q, p, id + 1};
+    }
+  }
+
+ private:
+  const MeshEdges& e_;
+  const EdgeTransport& t_;
+};
+
+// W of one CSR entry: [[c, s1 sn], [s2 sn, s c]].
+struct Coupling {
+  double c, sn;
+  float s1, s2, s;
+};
+
+// (D - W) on the interleaved (a, b) unknowns; locked rows act as the identity and locked
+// columns are skipped (their values moved to the right-hand side).
+class ConnectionLaplacian final : public LinearOperator {
+ public:
+  ConnectionLaplacian(const CsrMatrix& m, const std::vector<Coupling>& w, const std::vector<std::uint8_t>& locked)
+      : m_(m), w_(w), locked_(locked) {}
+  std::size_t size() const override { return 2 * std::size_t{m_.rows}; }
+  void apply(std::span<const double> x, std::span<double> y) const override {
+    oneapi::tbb::parallel_for(Range(0, m_.rows, kGrainCheap / 4), [&](const Range& rr) {
+      for (std::size_t p = rr.begin(); p != rr.end(); ++p) {
+        if (locked_[p]) {
+          y[2 * p] = x[2 * p];
+          y[2 * p + 1] = x[2 * p + 1];
+          continue;
+        }
+        const double deg = static_cast<double>(m_.row_ptr[p + 1] - m_.row_ptr[p]);
+        double ya = deg * x[2 * p], yb = deg * x[2 * p + 1];
+        for (std::size_t k = m_.row_ptr[p]; k != m_.row_ptr[p + 1]; ++k) {
+          const index_t q = m_.col[k];
+          if (locked_[q]) continue;
+          const Coupling& w = w_[k];
+          const double a = x[2 * q], b = x[2 * q + 1];
+          ya -= w.c * a + w.s1 * w.sn * b;
+          yb -= w.s2 * w.sn * a + w.s * w.c * b;
+        }
+        y[2 * p] = ya;
+        y[2 * p + 1] = yb;
+      }
+    });
+  }
+
+ private:
+  const CsrMatrix& m_;
+  const std::vector<Coupling>& w_;
+  const std::vector<std::uint8_t>& locked_;
+};
+
+std::vector<Coupling> couplings(const CsrMatrix& m, const EdgeTransport& t) {
+  std::vector<Coupling> w(m.nnz());
+  oneapi::tbb::parallel_for(Range(0, m.nnz(), kGrainCheap), [&](const Range& rr) {
+    for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
+      const auto id = static_cast<std::size_t>(m.val[k]);
+      const std::size_t e = id / 6, d = (id / 2) % 3;
+      const bool transposed = id % 2 == 1;
+      const double theta = kTwoPi * t.gradient[e][static_cast<Eigen::Index>(d)];
+      const float s = static_cast<float>(t.rotation[e].sign()[d]);
+      // Forward W = [[c, s sn], [-sn, s c]]; the transposed entry holds W^T = [[c, -sn], [s sn, s c]].
+      w[k] = transposed ? Coupling{std::cos(theta), std::sin(theta), -1.0f, s, s}
+                        : Coupling{std::cos(theta), std::sin(theta), s, -1.0f, s};
+    }
+  });
+  return w;
+}
+
+// Locks (vertex, axis) pairs whose axis follows a boundary face normal.
+std::vector<std::uint8_t> boundary_locks(std::span<const Vec3> points, const MeshTriangles& tris,
+                                         const FrameInput& frames, double boundary_cos) {
+  std::vector<std::uint8_t> locked(3 * points.size(), 0);
+  for (std::size_t t = 0; t < tris.verts.size(); ++t) {
+    if (!tris.border[t]) continue;
+    const auto& v = tris.verts[t];
+    const Vec3 n = (points[v[1]] - points[v[0]]).cross(points[v[2]] - points[v[0]]);
+    if (!(n.norm() > 0)) continue;
+    const Vec3 nu = n.normalized();
+    for (VertId i : v)
+      for (int d = 0; d < 3; ++d)
+        if (std::abs(frames.rotation[i].col(d).dot(nu)) > boundary_cos) locked[3 * i + d] = 1;
+  }
+  return locked;
+}
+
+// Connected components of the (vertex, axis) graph that hold no lock get their smallest node
+// locked, so that the system is definite (a dimension may never meet a normal in a component).
+std::size_t lock_free_components(const CsrMatrix& m, std::vector<std::uint8_t>& locked) {
+  std::vector<index_t> parent(m.rows);
+  std::iota(parent.begin(), parent.end(), index_t{0});
+  auto find = [&](index_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (index_t p = 0; p < m.rows; ++p)
+    for (std::size_t k = m.row_ptr[p]; k != m.row_ptr[p + 1]; ++k) {
+      const index_t a = find(p), b = find(m.col[k]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the smallest node
+    }
+  std::vector<std::uint8_t> has_lock(m.rows, 0);
+  for (index_t p = 0; p < m.rows; ++p)
+    if (locked[p]) has_lock[find(p)] = 1;
+  std::size_t added = 0;
+  for (index_t p = 0; p < m.rows; ++p)
+    if (find(p) == p && !has_lock[p]) {
+      locked[p] = 1;
+      ++added;
+    }
+  return added;
+}
+
+}  // namespace
+
+std::vector<IVec3> integer_translations(const MeshEdges& edges, const EdgeTransport& transport,
+                                        const std::vector<Vec3>& u) {
+  std::vector<IVec3> t(edges.edges.size());
+  oneapi::tbb::parallel_for(Range(0, edges.edges.size(), kGrainCheap), [&](const Range& rr) {
+    for (std::size_t e = rr.begin(); e != rr.end(); ++e) {
+      const auto [i, j] = edges.edges[e];
+      const Vec3 v = u[i] + transport.gradient[e] - transport.rotation[e].apply(u[j]);
+      for (int d = 0; d < 3; ++d) t[e][d] = static_cast<std::int32_t>(std::lround(v[d]));
+    }
+  });
+  return t;
+}
+
+PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, const MeshTriangles& tris,
+                      const FrameInput& frames, const EdgeTransport& transport, const PgpParams& params) {
+  const std::size_t nv = points.size();
+  PgpResult result;
+  result.u.assign(nv, Vec3::Zero());
+  if (nv == 0) return result;
+  const index_t n = checked_index(3 * nv, "PGP unknowns");
+  checked_index(6 * edges.edges.size(), "PGP couplings");
+  for (std::size_t e = 0; e < edges.edges.size(); ++e)
+    if (!transport.gradient[e].allFinite())
+      throw GeometryError("PGP: the parameter change along edge " + std::to_string(e) + " is not finite");
+
+  const CsrMatrix m = assemble_csr(n, n, ConnectionSource(edges, transport));
+  HEXFLOW_ASSERT(m.nnz() == 6 * edges.edges.size());  // no (p, q) pair merged
+  const std::vector<Coupling> w = couplings(m, transport);
+  std::vector<std::uint8_t> locked = boundary_locks(points, tris, frames, params.boundary_cos);
+  result.locked_unknowns = deterministic_sum(locked.size(), std::size_t{0}, [&](std::size_t p) { return std::size_t{locked[p]}; });
+  result.component_locks = lock_free_components(m, locked);
+
+  // Locked unknowns hold z = (1, 0); the free rows get W_pq (1, 0) from each locked neighbour.
+  std::vector<double> rhs(2 * std::size_t{n}, 0.0), z(2 * std::size_t{n}, 0.0), inv_diag(2 * std::size_t{n}, 1.0);
+  oneapi::tbb::parallel_for(Range(0, n, kGrainCheap / 4), [&](const Range& rr) {
+    for (std::size_t p = rr.begin(); p != rr.end(); ++p) {
+      if (locked[p]) {
+        rhs[2 * p] = 1;
+        continue;
+      }
+      double ra = 0, rb = 0;
+      for (std::size_t k = m.row_ptr[p]; k != m.row_ptr[p + 1]; ++k)
+        if (locked[m.col[k]]) {
+          ra += w[k].c;
+          rb += w[k].s2 * w[k].sn;
+        }
+      rhs[2 * p] = ra;
+      rhs[2 * p + 1] = rb;
+      const double deg = static_cast<double>(m.row_ptr[p + 1] - m.row_ptr[p]);
+      inv_diag[2 * p] = inv_diag[2 * p + 1] = deg > 0 ? 1 / deg : 1;
+    }
+  });
+  // Start from the locks so that the identity rows are already solved.
+  oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& rr) {
+    for (std::size_t p = rr.begin(); p != rr.end(); ++p)
+      if (locked[p]) z[2 * p] = 1;
+  });
+  const ConnectionLaplacian op(m, w, locked);
+  const PcgResult pcg = solve_pcg(op, inv_diag, rhs, z, {params.tolerance, params.max_iterations});
+  result.iterations = pcg.iterations;
+  result.residual = pcg.relative_residual;
+  result.converged = pcg.converged;
+
+  std::vector<std::uint8_t> weak(nv, 0);
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& rr) {
+    for (std::size_t v = rr.begin(); v != rr.end(); ++v)
+      for (int d = 0; d < 3; ++d) {
+        const std::size_t p = 3 * v + static_cast<std::size_t>(d);
+        const double a = z[2 * p], b = z[2 * p + 1];
+        if (a * a + b * b < 1e-6) weak[v] = 1;
+        result.u[v][d] = locked[p] ? 0.0 : std::atan2(b, a) / kTwoPi;
+      }
+  });
+  result.unreliable_vertices = deterministic_sum(nv, std::size_t{0}, [&](std::size_t v) { return std::size_t{weak[v]}; });
+  result.translation = integer_translations(edges, transport, result.u);
+  return result;
+}
+
+}  // namespace hexflow::kernels

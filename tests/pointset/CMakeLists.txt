@@ -1,0 +1,8 @@
+hexflow_add_test(test_pointset
+  pointset_fixture.cpp
+  test_pgp.cpp
+  test_curl_correction.cpp
+  test_spatial_hash.cpp
+  test_extraction.cpp
+)
+target_link_libraries(test_pointset PRIVATE hexflow::kernels hexflow::datasets)

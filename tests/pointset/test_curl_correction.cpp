@@ -1,0 +1,141 @@
+// Curl correction: zero on closed fields, the minimum-norm solution of A(g + c) = 0 against
+// Eigen's complete orthogonal decomposition, and the gamma clamp.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "hexflow/datasets/structured_grid.h"
+#include "hexflow/kernels/pointset/param_singularities.h"
+#include "pointset_fixture.h"
+
+namespace hexflow::test {
+namespace {
+
+struct CurlCase {
+  Field f;
+  kernels::EdgeTransport t;
+  std::vector<std::uint8_t> ff;
+};
+
+// A box grid whose g is perturbed by a smooth deterministic non-gradient field.
+CurlCase noisy_grid() {
+  CurlCase s{Field(datasets::make_structured_grid(3, 2, 2, 1.0), Eigen::Matrix3d::Identity(), 1.0), {}, {}};
+  s.t = kernels::compute_edge_transport(s.f.mesh.points, s.f.edges, s.f.frames());
+  for (EdgeId e = 0; e < s.f.edges.num_edges(); ++e) {
+    const double k = static_cast<double>(e);
+    s.t.gradient[e] += 0.05 * Vec3(std::sin(1.3 * k), std::cos(0.7 * k), std::sin(2.1 * k + 1));
+  }
+  s.ff = kernels::ff_singular_triangles(s.f.tris, s.t.rotation);
+  return s;
+}
+
+// Dense A of algorithms.md §4.1 (closure rows, then one boundary row per boundary triangle edge).
+Eigen::MatrixXd dense_constraints(const CurlCase& s) {
+  std::vector<Eigen::VectorXd> rows;
+  const auto ne = static_cast<Eigen::Index>(3 * s.f.edges.edges.size());
+  for (std::size_t k = 0; k < s.f.tris.verts.size(); ++k) {
+    if (s.ff[k]) continue;
+    const auto& e = s.f.tris.edges[k];
+    const Eigen::Matrix3d r = s.t.rotation[e[0]].matrix();
+    for (int d = 0; d < 3; ++d) {
+      Eigen::VectorXd row = Eigen::VectorXd::Zero(ne);
+      row[3 * e[0] + d] += 1;
+      for (int c = 0; c < 3; ++c) row[3 * e[1] + c] += r(d, c);
+      row[3 * e[2] + d] -= 1;
+      rows.push_back(row);
+    }
+  }
+  // Boundary rows: (g + c)[d] = 0 for the axis d of the edge's frame along an adjacent face
+  // normal, once per (edge, axis).
+  const auto& p = s.f.mesh.points;
+  std::set<std::pair<EdgeId, int>> axes;
+  for (std::size_t k = 0; k < s.f.tris.verts.size(); ++k) {
+    if (!s.f.tris.border[k]) continue;
+    const auto& v = s.f.tris.verts[k];
+    const Vec3 n = (p[v[1]] - p[v[0]]).cross(p[v[2]] - p[v[0]]).normalized();
+    for (EdgeId e : s.f.tris.edges[k]) {
+      const auto [i, j] = s.f.edges.edges[e];
+      const Vec3 w = s.f.rotation[i].transpose() * n / s.f.size[i] +
+                     s.t.rotation[e].matrix() * s.f.rotation[j].transpose() * n / s.f.size[j];
+      for (int d = 0; d < 3; ++d)
+        if (std::abs(w[d]) > std::cos(std::numbers::pi / 8) * w.norm()) axes.insert({e, d});
+    }
+  }
+  for (const auto& [e, d] : axes) {
+    Eigen::VectorXd row = Eigen::VectorXd::Zero(ne);
+    row[3 * e + d] = 1;
+    rows.push_back(row);
+  }
+  Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), ne);
+  for (std::size_t k = 0; k < rows.size(); ++k) a.row(static_cast<Eigen::Index>(k)) = rows[k].transpose();
+  return a;
+}
+
+Eigen::VectorXd stacked(const std::vector<Vec3>& v) {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(3 * v.size()));
+  for (std::size_t k = 0; k < v.size(); ++k) x.segment<3>(static_cast<Eigen::Index>(3 * k)) = v[k];
+  return x;
+}
+
+TEST(CurlCorrection, ClosedFieldNeedsNoCorrection) {
+  Field f(datasets::make_structured_grid(3, 3, 2, 1.0), Eigen::Matrix3d::Identity(), 1.0);
+  const ChainResult r = run_chain(f);
+  EXPECT_NEAR(r.curl.curl_before, 0, 1e-12);
+  for (const Vec3& c : r.curl.correction) EXPECT_EQ(c.norm(), 0);
+  EXPECT_EQ(r.curl.clamped_edges, 0u);
+}
+
+TEST(CurlCorrection, IsTheMinimumNormSolutionOfTheConstraints) {
+  const CurlCase s = noisy_grid();
+  kernels::CurlCorrectionParams p;
+  p.gamma = 1e9;  // no clamp
+  p.tolerance = 1e-12;
+  const auto r = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+  ASSERT_TRUE(r.converged);
+  EXPECT_GT(r.curl_before, 0.01);
+  EXPECT_LT(r.residual_solved, 1e-9);
+  EXPECT_EQ(r.clamped_edges, 0u);
+  const Eigen::MatrixXd a = dense_constraints(s);
+  EXPECT_EQ(static_cast<std::size_t>(a.rows()), r.closure_rows + r.boundary_rows);
+  const Eigen::VectorXd g = stacked(s.t.gradient);
+  const Eigen::VectorXd ref = -a.completeOrthogonalDecomposition().solve(a * g);  // minimum norm
+  const Eigen::VectorXd c = stacked(r.correction);
+  EXPECT_LT((c - ref).norm(), 1e-8 * ref.norm());
+  EXPECT_LT((a * (g + c)).norm(), 1e-8 * (a * g).norm());
+}
+
+TEST(CurlCorrection, GammaClampsEachEdge) {
+  const CurlCase s = noisy_grid();
+  kernels::CurlCorrectionParams p;
+  p.gamma = 0.01;
+  const auto r = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+  EXPECT_GT(r.clamped_edges, 0u);
+  for (EdgeId e = 0; e < s.f.edges.num_edges(); ++e)
+    EXPECT_LE(r.correction[e].norm(), 0.01 * s.t.gradient[e].norm() * (1 + 1e-12));
+  EXPECT_GT(r.residual_clamped, r.residual_solved);
+  p.gamma = 0;  // off
+  const auto off = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+  for (const Vec3& c : off.correction) EXPECT_EQ(c.norm(), 0);
+}
+
+TEST(CurlCorrection, SkipsFrameSingularTriangles) {
+  CurlCase s = noisy_grid();
+  for (std::size_t k = 0; k < s.ff.size(); k += 3) s.ff[k] = 1;  // pretend a third are singular
+  kernels::CurlCorrectionParams p;
+  p.gamma = 1e9;
+  p.tolerance = 1e-12;
+  const auto r = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+  std::size_t regular = 0;
+  for (auto x : s.ff) regular += x ? 0 : 1;
+  EXPECT_EQ(r.closure_rows, 3 * regular);
+  const Eigen::MatrixXd a = dense_constraints(s);
+  const Eigen::VectorXd g = stacked(s.t.gradient);
+  const Eigen::VectorXd ref = -a.completeOrthogonalDecomposition().solve(a * g);
+  EXPECT_LT((stacked(r.correction) - ref).norm(), 1e-8 * ref.norm());
+}
+
+}  // namespace
+}  // namespace hexflow::test
