@@ -10,3 +10,7 @@ hexflow_set_warnings(hexflow-bench-core)
 add_executable(bm_frame_field micro/bm_frame_field.cpp)
 target_link_libraries(bm_frame_field PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
 hexflow_set_warnings(bm_frame_field)
+
+add_executable(bm_pointset micro/bm_pointset.cpp)
+target_link_libraries(bm_pointset PRIVATE hexflow::graph hexflow::datasets benchmark::benchmark)
+hexflow_set_warnings(bm_pointset)

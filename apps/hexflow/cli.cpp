@@ -33,6 +33,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   reg(add_convert_command);
   reg(add_tetrahedralize_command);
   reg(add_frames_command);
+  reg(add_points_command);
   reg(add_gen_command);
   reg(add_recombine_command);
 

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -177,6 +178,38 @@ TEST_F(Cli, FramesWritesTheFieldAndAReport) {
   EXPECT_EQ(j["frame_field"]["singular_tets"].get<std::size_t>(), 0u);  // a box has none
   EXPECT_LE(j["frame_field"]["energy_final"].get<double>(), j["frame_field"]["energy_initial"].get<double>());
   EXPECT_GE(j["timings_s"]["total"].get<double>(), j["timings_s"]["frame_field"].get<double>());
+}
+
+TEST_F(Cli, PointsOnABoxAreItsLattice) {
+  // A 2 x 1 x 1 box, unstructured tets, aligned frames of size 0.25: P is the 9 x 5 x 5 lattice.
+  const std::string box = write_box_off();
+  CliRun r = run({"points", box, "-o", path("p.xyz"), "--size", "0.25", "--report", path("p.json")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(test::read_file(path("p.xyz")));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line[0], '#');
+  std::size_t n = 0, boundary = 0;
+  double x, y, z;
+  int on, regular;
+  while (in >> x >> y >> z >> on >> regular) {
+    ++n;
+    boundary += static_cast<std::size_t>(on);
+    EXPECT_EQ(regular, 1);
+    for (double c : {x, y, z}) EXPECT_NEAR(c * 4, std::round(c * 4), 1e-6);
+  }
+  EXPECT_EQ(n, 9u * 5u * 5u);
+  EXPECT_EQ(boundary, 9u * 5u * 5u - 7u * 3u * 3u);
+  const auto j = nlohmann::json::parse(test::read_file(path("p.json")));
+  EXPECT_EQ(j["points"]["count"].get<std::size_t>(), n);
+  EXPECT_EQ(j["singularities"]["ff_singular_tets"].get<std::size_t>(), 0u);
+  EXPECT_TRUE(j["pgp"]["converged"].get<bool>());
+  for (const char* stage : {"frame_field", "curl_correction", "pgp", "pointset", "total"})
+    EXPECT_TRUE(j["timings_s"].contains(stage)) << stage;
+  // Never overwritten without --force; the output must be .xyz.
+  expect_one_line_error(run({"points", box, "-o", path("p.xyz")}), 1, "p.xyz");
+  expect_one_line_error(run({"points", box, "-o", path("p.mesh")}), 2, "p.mesh");
+  expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--gamma", "-1"}), 2, "gamma");
 }
 
 TEST_F(Cli, FramesSizeFieldErrors) {

@@ -19,8 +19,8 @@ namespace hexflow::kernels {
 
 struct CurlCorrectionParams {
   double gamma = 0.35;       ///< max |c_ij| / |g_ij|; 0 turns the correction off
-  double tolerance = 1e-6;   ///< relative residual of the CG solve
-  int max_iterations = 3000;
+  double tolerance = 1e-4;   ///< relative residual of the CG solve (the clamp rounds it off anyway)
+  int max_iterations = 2000;
   /// A boundary face constrains the frame axis within acos(aligned_cos) of its normal.
   double aligned_cos = 0.9238795325112867;  // cos(pi/8), as the PGP locks
 };

@@ -1,0 +1,100 @@
+// Micro-benchmarks of stage 2 on the cylinder with a real frame field: curl correction, PGP
+// (assembly + Jacobi-PCG), extraction with the spatial-hash dedup, and the dedup alone, by tet
+// count and thread count.
+#include <benchmark/benchmark.h>
+#include <oneapi/tbb/global_control.h>
+
+#include <map>
+#include <memory>
+
+#include "bench_meshes.h"
+#include "hexflow/kernels/frames/frame_field.h"
+#include "hexflow/graph/pointset_stage.h"
+#include "hexflow/kernels/pointset/spatial_hash.h"
+
+namespace {
+using namespace hexflow;
+
+// Mesh, frames and the stage results, computed once per size.
+struct Case {
+  const TetMesh& mesh;
+  TetAdjacency adjacency;
+  kernels::FrameFieldResult field;
+  std::unique_ptr<graph::ParamSupport> support;
+  graph::PointSetStage stage;
+
+  explicit Case(const TetMesh& m) : mesh(m), adjacency(build_tet_adjacency(m)), field(kernels::compute_frame_field(m, adjacency, {})) {
+    support = std::make_unique<graph::ParamSupport>(graph::prepare_param_support(mesh, adjacency, frames()));
+    graph::PointSetOptions o;
+    graph::run_curl_step(*support, frames(), o, stage);
+    graph::run_pgp_step(*support, frames(), o, stage);
+    graph::run_extraction_step(*support, o, stage);
+  }
+  kernels::FrameInput frames() const { return {field.rotation, field.size}; }
+};
+
+Case& get_case(std::int64_t tets) {
+  static std::map<std::int64_t, std::unique_ptr<Case>> cache;
+  auto& c = cache[tets];
+  if (!c) c = std::make_unique<Case>(bench::catalog_tet_mesh("cylinder", tets));
+  return *c;
+}
+
+void BM_CurlCorrection(benchmark::State& state) {
+  Case& c = get_case(state.range(0));
+  const auto transport = kernels::compute_edge_transport(c.mesh.points, c.support->edges, c.frames());
+  oneapi::tbb::global_control g(oneapi::tbb::global_control::max_allowed_parallelism, state.range(1));
+  kernels::CurlCorrectionResult r;
+  for (auto _ : state)
+    r = kernels::compute_curl_correction(c.mesh.points, c.support->edges, c.support->triangles, c.frames(), transport,
+                                         c.support->ff_singular, {});
+  state.SetItemsProcessed(state.iterations() * c.mesh.tets.size());
+  state.counters["tets"] = double(c.mesh.tets.size());
+  state.counters["cg_iterations"] = r.iterations;
+}
+
+void BM_Pgp(benchmark::State& state) {
+  Case& c = get_case(state.range(0));
+  oneapi::tbb::global_control g(oneapi::tbb::global_control::max_allowed_parallelism, state.range(1));
+  kernels::PgpResult r;
+  for (auto _ : state)
+    r = kernels::compute_pgp(c.mesh.points, c.support->edges, c.support->triangles, c.frames(), c.support->transport, {});
+  state.SetItemsProcessed(state.iterations() * c.mesh.tets.size());
+  state.counters["tets"] = double(c.mesh.tets.size());
+  state.counters["cg_iterations"] = r.iterations;
+}
+
+void BM_Extraction(benchmark::State& state) {
+  Case& c = get_case(state.range(0));
+  oneapi::tbb::global_control g(oneapi::tbb::global_control::max_allowed_parallelism, state.range(1));
+  graph::PointSetStage s = c.stage;
+  for (auto _ : state) graph::run_extraction_step(*c.support, {}, s);
+  state.SetItemsProcessed(state.iterations() * c.mesh.tets.size());
+  state.counters["tets"] = double(c.mesh.tets.size());
+  state.counters["points"] = double(s.points.points.size());
+}
+
+void BM_Dedup(benchmark::State& state) {
+  Case& c = get_case(state.range(0));
+  // Every point four times, slightly moved: the shape of the extraction's candidate list.
+  std::vector<Vec3> pts;
+  for (int rep = 0; rep < 4; ++rep)
+    for (const Vec3& x : c.stage.points.points) pts.push_back(x + 1e-9 * rep * Vec3(1, -1, 1));
+  oneapi::tbb::global_control g(oneapi::tbb::global_control::max_allowed_parallelism, state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(kernels::deduplicate_points(pts, 1e-3));
+  state.SetItemsProcessed(state.iterations() * pts.size());
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  for (std::int64_t tets : {100'000, 1'000'000})
+    for (std::int64_t threads : {1, 2, 4, 8, 16}) b->Args({tets, threads});
+  b->ArgNames({"tets", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK(BM_CurlCorrection)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_Pgp)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_Extraction)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_Dedup)->Apply(sizes);
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,99 @@
+#include "hexflow/graph/pointset_stage.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "hexflow/engine/io/atomic_file.h"
+#include "hexflow/kernels/pointset/param_singularities.h"
+
+namespace hexflow::graph {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+std::size_t count_set(const std::vector<std::uint8_t>& v) {
+  std::size_t n = 0;
+  for (auto x : v) n += x ? 1 : 0;
+  return n;
+}
+}  // namespace
+
+ParamSupport prepare_param_support(const TetMesh& mesh, const TetAdjacency& adjacency,
+                                   const kernels::FrameInput& frames) {
+  kernels::check_frames(frames, mesh.points.size());
+  ParamSupport s{mesh, adjacency, build_mesh_edges(mesh), {}, {}, {}, 0};
+  s.triangles = kernels::build_mesh_triangles(mesh, adjacency, s.edges);
+  s.transport = kernels::compute_edge_transport(mesh.points, s.edges, frames);
+  s.ff_singular = kernels::ff_singular_triangles(s.triangles, s.transport.rotation);
+  s.mean_edge = mean_edge_length(s.edges, mesh.points);
+  return s;
+}
+
+void run_curl_step(ParamSupport& s, const kernels::FrameInput& frames, const PointSetOptions& o, PointSetStage& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  kernels::CurlCorrectionParams p;
+  p.gamma = o.curl_correction ? o.gamma : 0.0;
+  out.curl = kernels::compute_curl_correction(s.mesh.points, s.edges, s.triangles, frames, s.transport, s.ff_singular, p);
+  kernels::apply_curl_correction(s.transport, out.curl);
+  out.seconds_curl = seconds_since(t0);
+}
+
+void run_pgp_step(const ParamSupport& s, const kernels::FrameInput& frames, const PointSetOptions& o, PointSetStage& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  out.pgp = kernels::compute_pgp(s.mesh.points, s.edges, s.triangles, frames, s.transport, o.pgp);
+  out.seconds_pgp = seconds_since(t0);
+}
+
+void run_extraction_step(const ParamSupport& s, const PointSetOptions& o, PointSetStage& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<std::uint8_t> pgp_sing =
+      kernels::pgp_singular_triangles(s.triangles, s.transport.rotation, out.pgp.translation, s.ff_singular);
+  const std::size_t nt = s.mesh.tets.size();
+  const std::vector<std::uint8_t> ff_mask = kernels::singular_facet_mask(s.triangles, nt, s.ff_singular);
+  const std::vector<std::uint8_t> pgp_mask = kernels::singular_facet_mask(s.triangles, nt, pgp_sing);
+  std::vector<std::uint8_t> mask(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    mask[t] = ff_mask[t] | pgp_mask[t];
+    out.ff_singular_tets += ff_mask[t] ? 1 : 0;
+    out.pgp_singular_tets += (!ff_mask[t] && pgp_mask[t]) ? 1 : 0;
+  }
+  out.ff_singular_triangles = count_set(s.ff_singular);
+  out.pgp_singular_triangles = count_set(pgp_sing);
+  const kernels::Parameterization param{s.transport, out.pgp.translation, out.pgp.u, mask};
+  out.points = kernels::extract_points(s.mesh, s.adjacency, s.edges, param, s.mean_edge, o.extraction);
+  out.seconds_extraction = seconds_since(t0);
+}
+
+PointSetStage run_point_set_stage(const TetMesh& mesh, const TetAdjacency& adjacency,
+                                  const kernels::FrameInput& frames, const PointSetOptions& options) {
+  PointSetStage out;
+  const auto t0 = std::chrono::steady_clock::now();
+  ParamSupport s = prepare_param_support(mesh, adjacency, frames);
+  const double prep = seconds_since(t0);
+  run_curl_step(s, frames, options, out);
+  out.seconds_curl += prep;  // the support (edges, triangles, R, g) is counted with the curl step
+  run_pgp_step(s, frames, options, out);
+  run_extraction_step(s, options, out);
+  return out;
+}
+
+void write_point_set(const std::filesystem::path& path, const kernels::PointSet& points, bool force) {
+  io::AtomicFile file(path, force);
+  std::string text = "# hexflow point set: x y z on_boundary regular\n";
+  for (std::size_t k = 0; k < points.points.size(); ++k) {
+    const Vec3& x = points.points[k];
+    text += fmt::format("{:.17g} {:.17g} {:.17g} {} {}\n", x.x(), x.y(), x.z(),
+                        (points.flags[k] & kernels::kPointOnBoundary) ? 1 : 0,
+                        (points.flags[k] & kernels::kPointRegular) ? 1 : 0);
+    if (text.size() > (1u << 20)) {
+      file.write(text);
+      text.clear();
+    }
+  }
+  file.write(text);
+  file.commit();
+}
+
+}  // namespace hexflow::graph
