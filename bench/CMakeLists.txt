@@ -18,3 +18,7 @@ hexflow_set_warnings(bm_remesh)
 add_executable(bm_datasets micro/bm_datasets.cpp)
 target_link_libraries(bm_datasets PRIVATE hexflow::datasets benchmark::benchmark TBB::tbb)
 hexflow_set_warnings(bm_datasets)
+
+add_executable(bm_pointset micro/bm_pointset.cpp)
+target_link_libraries(bm_pointset PRIVATE hexflow::graph hexflow::datasets benchmark::benchmark)
+hexflow_set_warnings(bm_pointset)
