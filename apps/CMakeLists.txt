@@ -7,6 +7,9 @@ add_library(hexflow_cli STATIC
   hexflow/cmd_gen.cpp
   hexflow/cmd_frames.cpp
   hexflow/cmd_points.cpp
+  hexflow/cmd_mesh.cpp
+  hexflow/progress.cpp
+  hexflow/reports.cpp
   hexflow/cmd_recombine.cpp
 )
 target_include_directories(hexflow_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

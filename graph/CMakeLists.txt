@@ -4,6 +4,7 @@ add_library(hexflow_graph
   src/size_field.cpp
   src/frames_stage.cpp
   src/pointset_stage.cpp
+  src/pipeline.cpp
   src/recombine_stage.cpp
 )
 add_library(hexflow::graph ALIAS hexflow_graph)

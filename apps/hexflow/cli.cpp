@@ -29,6 +29,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     Action a = add(app, common, io);
     actions[app.get_subcommands({}).at(before)] = std::move(a);
   };
+  reg(add_mesh_command);
   reg(add_info_command);
   reg(add_convert_command);
   reg(add_tetrahedralize_command);

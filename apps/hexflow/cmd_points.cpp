@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "reports.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
@@ -21,29 +22,6 @@ struct PointsArgs {
   double size = 0, gamma = 0.35;
   bool no_curl = false, force = false;
 };
-
-nlohmann::json point_set_json(const graph::PointSetStage& s) {
-  const auto& c = s.curl;
-  const auto& p = s.pgp;
-  const auto& x = s.points;
-  return {
-      {"curl_correction",
-       {{"closure_rows", c.closure_rows}, {"boundary_rows", c.boundary_rows}, {"curl_before", c.curl_before},
-        {"residual_solved", c.residual_solved}, {"residual_clamped", c.residual_clamped},
-        {"clamped_edges", c.clamped_edges}, {"cg_iterations", c.iterations}, {"converged", c.converged}}},
-      {"pgp",
-       {{"locked_unknowns", p.locked_unknowns}, {"component_locks", p.component_locks},
-        {"unreliable_vertices", p.unreliable_vertices}, {"cg_iterations", p.iterations},
-        {"cg_residual", p.residual}, {"converged", p.converged}}},
-      {"singularities",
-       {{"ff_singular_triangles", s.ff_singular_triangles}, {"pgp_singular_triangles", s.pgp_singular_triangles},
-        {"ff_singular_tets", s.ff_singular_tets}, {"pgp_singular_tets", s.pgp_singular_tets}}},
-      {"points",
-       {{"count", x.points.size()}, {"candidates", x.candidates}, {"boundary", x.boundary_points},
-        {"singular_only", x.singular_only_points}, {"degenerate_tets", x.degenerate_tets},
-        {"oversized_tets", x.oversized_tets}}},
-  };
-}
 
 int points(const PointsArgs& a, Streams io) {
   const auto t0 = std::chrono::steady_clock::now();

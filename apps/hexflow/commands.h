@@ -29,6 +29,7 @@ Action add_tetrahedralize_command(CLI::App& app, CommonOptions& common, Streams 
 Action add_gen_command(CLI::App& app, CommonOptions& common, Streams io);
 Action add_frames_command(CLI::App& app, CommonOptions& common, Streams io);
 Action add_points_command(CLI::App& app, CommonOptions& common, Streams io);
+Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io);
 Action add_recombine_command(CLI::App& app, CommonOptions& common, Streams io);
 
 }  // namespace hexflow::apps

@@ -1,5 +1,7 @@
 #include "hexflow/kernels/sparse/pcg.h"
 
+#include "hexflow/engine/progress.h"
+
 #include <oneapi/tbb/parallel_for.h>
 
 #include <cmath>
@@ -114,7 +116,7 @@ PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, s
     rz = rz_next;
     for_each_index(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
     rnorm = std::sqrt(dot(r, r));
-    ++it;
+    if (++it % 16 == 0) progress_tick();
   }
   result.iterations = it;
   result.relative_residual = rnorm / bnorm;

@@ -1,0 +1,100 @@
+// hexflow mesh INPUT -o OUTPUT: the whole method (the flow graph of graph/pipeline.h).
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <iostream>
+
+#include "commands.h"
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/io/atomic_file.h"
+#include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/graph/pipeline.h"
+#include "progress.h"
+#include "reports.h"
+
+namespace hexflow::apps {
+
+namespace {
+struct MeshArgs {
+  std::string in, out, report, size_field, dump;
+  double size = 0, gamma = 0.35, epsilon = 0.2;
+  bool no_curl = false, no_prisms = false, no_pyramids = false, quiet = false, force = false;
+};
+
+int mesh(const MeshArgs& a, Streams io) {
+  const std::filesystem::path out(a.out);
+  const io::MeshFormat fmt_out = io::format_from_path(out);
+  if (io::is_surface_format(fmt_out) || fmt_out == io::MeshFormat::TetGen)
+    throw UsageError(out.string() + ": the hex-dominant mesh is written as .mesh, .vtu or .msh");
+  io::check_writable(out, a.force);
+  if (!a.report.empty()) io::check_writable(a.report, a.force);
+
+  graph::PipelineOptions o;
+  o.size = a.size;
+  o.size_field = a.size_field;
+  o.pointset.gamma = a.gamma;
+  o.pointset.curl_correction = !a.no_curl;
+  o.epsilon = a.epsilon;
+  o.recombine.prisms = !a.no_prisms;
+  o.recombine.pyramids = !a.no_pyramids;
+  o.output = out;
+  o.dump_dir = a.dump;
+  o.force = a.force;
+  const bool terminal = &io.out == &std::cout && ::isatty(STDOUT_FILENO);
+  Progress progress(io.out, terminal, a.quiet, graph::kNumStages);
+  o.on_stage = [&](graph::Stage s, double sec) {
+    if (sec < 0)
+      progress.begin(static_cast<int>(s), graph::stage_name(s));
+    else
+      progress.end(static_cast<int>(s), graph::stage_name(s), sec);
+  };
+  const graph::PipelineResult r = graph::run_pipeline(a.in, o);
+  if (!a.report.empty()) {
+    io::AtomicFile file(a.report, a.force);
+    file.write(pipeline_json(r).dump(2) + "\n");
+    file.commit();
+  }
+  if (!a.quiet) {
+    const auto& s = r.recombined.stats;
+    auto cells = [&](CellType t) { return s.cells[static_cast<std::size_t>(t)]; };
+    io.out << fmt::format("wrote {}: {} vertices, {} hexes, {} prisms, {} pyramids, {} tets\n", out.string(),
+                          r.recombined.mesh.points.size(), cells(CellType::Hex), cells(CellType::Prism),
+                          cells(CellType::Pyramid), cells(CellType::Tet));
+    io.out << fmt::format("hexes: {:.1f}% by number, {:.1f}% by volume; scaled Jacobian {:.3f} +- {:.3f} (min {:.3f})\n",
+                          100 * s.hnbr, 100 * s.hvol, s.sj_mean, s.sj_stddev, s.sj_min);
+    io.out << fmt::format("boundary: Hausdorff {:.3g} | {:.3g} -> {:.3g} | {:.3g} of the diagonal ({} points added); "
+                          "total {:.2f} s\n",
+                          r.remesh.before.dist1_rel, r.remesh.before.dist2_rel, r.remesh.after.dist1_rel,
+                          r.remesh.after.dist2_rel, r.remesh.refinement_points + r.remesh.repair_points,
+                          r.total_seconds);
+  }
+  return 0;
+}
+}  // namespace
+
+Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
+  auto* cmd = app.add_subcommand("mesh", "Hex-dominant mesh of a solid: frame field, PGP point set, boundary "
+                                         "remeshing, T', recombination (the whole method)");
+  auto a = std::make_shared<MeshArgs>();
+  cmd->add_option("INPUT", a->in, "Tet mesh (.mesh .node .msh .vtu) or closed surface (.off .obj .stl)")->required();
+  cmd->add_option("-o,--output", a->out, "Output hex-dominant mesh (.mesh .vtu .msh)")->required();
+  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--size-field", a->size_field,
+                  "Per-vertex size: 'linear:x|y|z:H0:H1' or a file with one size per vertex (overrides --size)");
+  cmd->add_option("--gamma", a->gamma, "Curl-correction clamp |c_ij| <= gamma |g_ij| (default 0.35)")
+      ->check(CLI::Range(0.0, 1e6));
+  cmd->add_flag("--no-curl-correction", a->no_curl, "Skip the curl correction");
+  cmd->add_option("--epsilon", a->epsilon, "Boundary Hausdorff target, x the target size (default 0.2)")
+      ->check(CLI::Range(1e-3, 10.0));
+  cmd->add_flag("--no-prisms", a->no_prisms, "Do not recombine prisms");
+  cmd->add_flag("--no-pyramids", a->no_pyramids, "Do not recombine pyramids");
+  cmd->add_option("--report", a->report, "Write every stage's counts, distances and times as JSON");
+  cmd->add_option("--dump", a->dump, "Folder for the intermediates: frames.vtu, points.xyz, border.obj, tprime.mesh");
+  cmd->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
+  cmd->add_flag("--force", a->force, "Overwrite outputs that exist");
+  add_threads_option(*cmd, common);
+  return [a, io]() { return mesh(*a, io); };
+}
+
+}  // namespace hexflow::apps

@@ -1,0 +1,70 @@
+/// The whole method as a oneTBB flow graph (paper Fig. 1): one node per stage, edges carrying
+/// the stage data, the boundary extraction running beside the frame field and PGP. The graph
+/// owns the stage timing: every stage is timed the same way, by the node that runs it.
+#pragma once
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "hexflow/engine/hexdom_mesh.h"
+#include "hexflow/graph/pointset_stage.h"
+#include "hexflow/graph/tet_input.h"
+#include "hexflow/kernels/frames/frame_field.h"
+#include "hexflow/kernels/recombine/recombine.h"
+#include "hexflow/kernels/remesh/constrained_delaunay.h"
+#include "hexflow/kernels/remesh/remesh.h"
+
+namespace hexflow::graph {
+
+enum class Stage : int {
+  TetInput,        ///< read (and tetrahedralize) the input, validate, adjacency
+  Boundary,        ///< extract and check dT (runs beside the frame field and PGP)
+  FrameField,
+  CurlCorrection,  ///< with the edge transport R_ij, g_ij
+  Pgp,
+  PointSet,        ///< extraction + dedup
+  Refinement,      ///< restricted Delaunay of P on dT + Hausdorff refinement
+  TPrime,          ///< constrained Delaunay T'
+  Matching,
+  Selection,
+  Output,          ///< assembly of the hex-dominant mesh and the file
+};
+inline constexpr int kNumStages = 11;
+/// Stable names (report keys, progress lines).
+const char* stage_name(Stage s);
+
+struct PipelineOptions {
+  TetInputOptions input;
+  double size = 0;         ///< target hex edge; <= 0: the average input edge length
+  std::string size_field;  ///< 'linear:x|y|z:H0:H1' or a file (overrides size)
+  PointSetOptions pointset;
+  double epsilon = 0.2;    ///< Hausdorff target, x the mean target size
+  kernels::RecombineParams recombine;
+  std::filesystem::path output;    ///< written by the Output node (by extension); empty: none
+  std::filesystem::path dump_dir;  ///< every intermediate when not empty
+  bool force = false;              ///< overwrite existing output / dump files
+  /// Called when a stage begins (seconds < 0) and ends (its wall time); from the node's thread,
+  /// possibly concurrently for Boundary and the stages beside it.
+  std::function<void(Stage, double seconds)> on_stage;
+};
+
+struct PipelineResult {
+  TetInput input;
+  std::size_t boundary_triangles = 0;
+  kernels::FrameFieldResult field;
+  PointSetStage pointset;
+  kernels::RemeshResult remesh;
+  kernels::TPrimeResult tprime;
+  std::size_t candidates = 0, selected = 0;
+  kernels::RecombineResult recombined;
+  std::vector<std::string> hex_template_names;
+  double target_size = 0;  ///< mean frame size
+  std::array<double, kNumStages> seconds{};  ///< wall time per Stage
+  double total_seconds = 0;                  ///< of the whole graph
+};
+
+/// Runs the graph on `input`. Throws the first stage's error (InputError, GeometryError, ...).
+PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOptions& options);
+
+}  // namespace hexflow::graph

@@ -1,0 +1,206 @@
+#include "hexflow/graph/pipeline.h"
+
+#include <oneapi/tbb/flow_graph.h>
+
+#include <chrono>
+#include <tuple>
+
+#include "hexflow/engine/errors.h"
+#include "hexflow/engine/io/atomic_file.h"
+#include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/engine/surface_mesh.h"
+#include "hexflow/engine/tet_adjacency.h"
+#include "hexflow/graph/frames_stage.h"
+#include "hexflow/graph/size_field.h"
+#include "hexflow/kernels/recombine/templates.h"
+
+namespace hexflow::graph {
+
+const char* stage_name(Stage s) {
+  static constexpr std::array<const char*, kNumStages> names = {
+      "tet_input", "boundary", "frame_field", "curl_correction", "pgp",   "pointset",
+      "refinement", "tprime",  "matching",    "selection",       "output"};
+  return names[static_cast<std::size_t>(s)];
+}
+
+namespace {
+
+namespace flow = oneapi::tbb::flow;
+using clock = std::chrono::steady_clock;
+
+// Messages: each names the data a stage produced; the data itself lives in the Run, where
+// every node writes only its own part.
+struct InputMsg {};
+struct BoundaryMsg {};
+struct FramesMsg {};
+struct ParamMsg {};
+struct PointsMsg {};
+struct BorderMsg {};
+struct TPrimeMsg {};
+struct CandidatesMsg {};
+struct SelectionMsg {};
+struct MeshMsg {};
+
+struct Run {
+  const PipelineOptions& opt;
+  PipelineResult& out;
+  TetAdjacency adjacency;                     // of T
+  BoundarySurface boundary;                   // dT
+  std::unique_ptr<ParamSupport> support;      // edges, triangles, transport
+  TetAdjacency tprime_adjacency;
+  std::vector<kernels::Candidate> candidates;
+  std::vector<std::uint8_t> selected;
+
+  kernels::FrameInput frames() const { return {out.field.rotation, out.field.size}; }
+
+  // Runs f as stage s: reports begin and end, records its wall time.
+  template <class F>
+  void timed(Stage s, F&& f) {
+    if (opt.on_stage) opt.on_stage(s, -1);
+    const auto t0 = clock::now();
+    f();
+    const double sec = std::chrono::duration<double>(clock::now() - t0).count();
+    out.seconds[static_cast<std::size_t>(s)] = sec;
+    if (opt.on_stage) opt.on_stage(s, sec);
+  }
+
+  std::filesystem::path dump(const char* name) const { return opt.dump_dir / name; }
+  bool dumping() const { return !opt.dump_dir.empty(); }
+};
+
+}  // namespace
+
+PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOptions& options) {
+  PipelineResult out;
+  Run run{options, out, {}, {}, {}, {}, {}, {}};
+  if (run.dumping()) {
+    std::error_code ec;
+    std::filesystem::create_directories(options.dump_dir, ec);
+    if (ec) throw OutputError(options.dump_dir.string() + ": cannot create the dump folder (" + ec.message() + ")");
+    for (const char* f : {"frames.vtu", "points.xyz", "border.obj", "tprime.mesh"})
+      io::check_writable(run.dump(f), options.force);
+  }
+  const auto t0 = clock::now();
+  flow::graph g;
+  auto serial = flow::serial;
+
+  flow::function_node<flow::continue_msg, InputMsg> tet_input(g, serial, [&](flow::continue_msg) {
+    run.timed(Stage::TetInput, [&] {
+      out.input = load_tet_input(input, options.input);
+      run.adjacency = build_tet_adjacency(out.input.mesh);
+    });
+    return InputMsg{};
+  });
+  flow::function_node<InputMsg, BoundaryMsg> boundary(g, serial, [&](InputMsg) {
+    run.timed(Stage::Boundary, [&] {
+      run.boundary = extract_boundary(out.input.mesh, run.adjacency);
+      out.boundary_triangles = run.boundary.surface.tris.size();
+    });
+    return BoundaryMsg{};
+  });
+  flow::function_node<InputMsg, FramesMsg> frames(g, serial, [&](InputMsg) {
+    run.timed(Stage::FrameField, [&] {
+      kernels::FrameFieldParams p;
+      p.size = options.size;
+      if (!options.size_field.empty()) p.vertex_size = evaluate_size_field(options.size_field, out.input.mesh);
+      out.field = kernels::compute_frame_field(out.input.mesh, run.adjacency, p);
+      double sum = 0;
+      for (double h : out.field.size) sum += h;
+      out.target_size = sum / static_cast<double>(std::max<std::size_t>(1, out.field.size.size()));
+      if (run.dumping())
+        io::write_vtu(run.dump("frames.vtu"), to_hexdom(out.input.mesh), io::WriteOptions{options.force},
+                      frame_field_vtu(out.field, out.input.mesh.tets.size()));
+    });
+    return FramesMsg{};
+  });
+  flow::function_node<FramesMsg, ParamMsg> curl(g, serial, [&](FramesMsg) {
+    run.timed(Stage::CurlCorrection, [&] {
+      run.support = std::make_unique<ParamSupport>(prepare_param_support(out.input.mesh, run.adjacency, run.frames()));
+      run_curl_step(*run.support, run.frames(), options.pointset, out.pointset);
+    });
+    return ParamMsg{};
+  });
+  flow::function_node<ParamMsg, ParamMsg> pgp(g, serial, [&](ParamMsg) {
+    run.timed(Stage::Pgp, [&] { run_pgp_step(*run.support, run.frames(), options.pointset, out.pointset); });
+    return ParamMsg{};
+  });
+  flow::function_node<ParamMsg, PointsMsg> pointset(g, serial, [&](ParamMsg) {
+    run.timed(Stage::PointSet, [&] {
+      run_extraction_step(*run.support, options.pointset, out.pointset);
+      run.support.reset();  // edges, triangles and transport are not needed any more
+      if (run.dumping()) write_point_set(run.dump("points.xyz"), out.pointset.points, options.force);
+    });
+    return PointsMsg{};
+  });
+  flow::join_node<std::tuple<PointsMsg, BoundaryMsg>, flow::queueing> join(g);
+  flow::function_node<std::tuple<PointsMsg, BoundaryMsg>, BorderMsg> refinement(
+      g, serial, [&](const std::tuple<PointsMsg, BoundaryMsg>&) {
+        run.timed(Stage::Refinement, [&] {
+          const auto& p = out.pointset.points;
+          if (p.points.empty())
+            throw GeometryError(input.string() + ": the parameterization gave no points (size " +
+                                std::to_string(out.target_size) + " too large for the part?)");
+          std::vector<std::uint8_t> on(p.points.size());
+          for (std::size_t k = 0; k < on.size(); ++k) on[k] = (p.flags[k] & kernels::kPointOnBoundary) ? 1 : 0;
+          kernels::RemeshParams rp;
+          rp.h = out.target_size;
+          rp.epsilon = options.epsilon;
+          out.remesh = kernels::remesh_boundary({run.boundary.surface, p.points, on}, rp);
+          if (run.dumping()) io::write_obj(run.dump("border.obj"), out.remesh.border, io::WriteOptions{options.force});
+        });
+        return BorderMsg{};
+      });
+  flow::function_node<BorderMsg, TPrimeMsg> tprime(g, serial, [&](BorderMsg) {
+    run.timed(Stage::TPrime, [&] {
+      kernels::TPrimeParams tp;
+      tp.h = out.target_size;
+      out.tprime = kernels::constrained_delaunay(out.remesh.border.points, out.remesh.border.tris, tp);
+      if (run.dumping()) io::write_medit(run.dump("tprime.mesh"), to_hexdom(out.tprime.mesh), io::WriteOptions{options.force});
+    });
+    return TPrimeMsg{};
+  });
+  flow::function_node<TPrimeMsg, CandidatesMsg> matching(g, serial, [&](TPrimeMsg) {
+    run.timed(Stage::Matching, [&] {
+      run.tprime_adjacency = build_tet_adjacency(out.tprime.mesh);
+      run.candidates = kernels::match_candidates(out.tprime.mesh, run.tprime_adjacency, options.recombine);
+      out.candidates = run.candidates.size();
+    });
+    return CandidatesMsg{};
+  });
+  flow::function_node<CandidatesMsg, SelectionMsg> selection(g, serial, [&](CandidatesMsg) {
+    run.timed(Stage::Selection, [&] {
+      run.selected = kernels::select_parallel(out.tprime.mesh.num_vertices(), run.candidates);
+      out.selected = 0;
+      for (auto s : run.selected) out.selected += s;
+    });
+    return SelectionMsg{};
+  });
+  flow::function_node<SelectionMsg, MeshMsg> output(g, serial, [&](SelectionMsg) {
+    run.timed(Stage::Output, [&] {
+      out.recombined = kernels::assemble_hexdom(out.tprime.mesh, run.candidates, run.selected);
+      for (const auto& t : kernels::templates(CellType::Hex)) out.hex_template_names.push_back(t.name);
+      if (!options.output.empty()) io::write_volume(options.output, out.recombined.mesh, io::WriteOptions{options.force});
+    });
+    return MeshMsg{};
+  });
+
+  flow::make_edge(tet_input, boundary);
+  flow::make_edge(tet_input, frames);
+  flow::make_edge(frames, curl);
+  flow::make_edge(curl, pgp);
+  flow::make_edge(pgp, pointset);
+  flow::make_edge(pointset, flow::input_port<0>(join));
+  flow::make_edge(boundary, flow::input_port<1>(join));
+  flow::make_edge(join, refinement);
+  flow::make_edge(refinement, tprime);
+  flow::make_edge(tprime, matching);
+  flow::make_edge(matching, selection);
+  flow::make_edge(selection, output);
+
+  tet_input.try_put(flow::continue_msg{});
+  g.wait_for_all();  // rethrows the first exception of a node
+  out.total_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace hexflow::graph
