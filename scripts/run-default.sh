@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The main job: install what is missing, build (Release), and run hexflow end to end on the
-# embedded default model. Until the whole pipeline lands this runs its furthest stages: the
-# model is generated, tetrahedralized (the paper's "tet input"), described, its frame field
-# (stage 1) computed, and its tets recombined (stage 3b; on TetGen's tets rather than on the
-# PGP point set's T', which needs the stages still to come, so few hexes are expected).
+# The main job: install what is missing, build (Release), and mesh the embedded default model
+# (the catalog's L-shaped block) end to end: the model is generated as a closed surface,
+# tetrahedralized (the paper's "tet input"), then `hexflow mesh` runs the whole method (frame
+# field, curl correction, PGP, point set, boundary remeshing, T', recombination) and writes the
+# hex-dominant mesh, a JSON report of every stage and the intermediates.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -14,6 +14,6 @@ hexflow="$root/build/bin/hexflow"
 "$hexflow" gen lblock -o "$out/model.off" --force
 "$hexflow" tetrahedralize "$out/model.off" -o "$out/model.mesh" --force
 "$hexflow" info "$out/model.mesh"
-"$hexflow" frames "$out/model.mesh" -o "$out/frames.vtu" --report "$out/frames.json" --force
-"$hexflow" recombine "$out/model.mesh" -o "$out/hexdom.mesh" --report "$out/recombine.json" --force
+"$hexflow" mesh "$out/model.mesh" -o "$out/hexdom.mesh" --report "$out/report.json" --dump "$out/stages" --force
 "$hexflow" info "$out/hexdom.mesh"
+echo "results in $out: hexdom.mesh (open it in Gmsh or convert it to .vtu with 'hexflow convert'), report.json, stages/"
