@@ -23,7 +23,7 @@ nlohmann::json point_set_json(const graph::PointSetStage& s) {
       {"points",
        {{"count", x.points.size()}, {"candidates", x.candidates}, {"boundary", x.boundary_points},
         {"singular_only", x.singular_only_points}, {"degenerate_tets", x.degenerate_tets},
-        {"oversized_tets", x.oversized_tets}}},
+        {"oversized_tets", x.oversized_tets}, {"merge_tolerance", x.merge_tolerance}}},
   };
 }
 

@@ -2,6 +2,7 @@
 
 #include <oneapi/tbb/flow_graph.h>
 
+#include <atomic>
 #include <chrono>
 #include <tuple>
 
@@ -50,6 +51,7 @@ struct Run {
   TetAdjacency tprime_adjacency;
   std::vector<kernels::Candidate> candidates;
   std::vector<std::uint8_t> selected;
+  std::atomic<int> failed_stage{-1};
 
   kernels::FrameInput frames() const { return {out.field.rotation, out.field.size}; }
 
@@ -58,7 +60,13 @@ struct Run {
   void timed(Stage s, F&& f) {
     if (opt.on_stage) opt.on_stage(s, -1);
     const auto t0 = clock::now();
-    f();
+    try {
+      f();
+    } catch (...) {
+      int none = -1;
+      failed_stage.compare_exchange_strong(none, static_cast<int>(s));  // the first failure names the stage
+      throw;
+    }
     const double sec = std::chrono::duration<double>(clock::now() - t0).count();
     out.seconds[static_cast<std::size_t>(s)] = sec;
     if (opt.on_stage) opt.on_stage(s, sec);
@@ -72,7 +80,7 @@ struct Run {
 
 PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOptions& options) {
   PipelineResult out;
-  Run run{options, out, {}, {}, {}, {}, {}, {}};
+  Run run{options, out, {}, {}, {}, {}, {}, {}, {}};
   if (run.dumping()) {
     std::error_code ec;
     std::filesystem::create_directories(options.dump_dir, ec);
@@ -198,7 +206,15 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
   flow::make_edge(selection, output);
 
   tet_input.try_put(flow::continue_msg{});
-  g.wait_for_all();  // rethrows the first exception of a node
+  try {
+    g.wait_for_all();  // rethrows the first exception of a node
+  } catch (const GeometryError& e) {
+    // Geometry errors of the later stages come from the kernels, which know no file: name it.
+    const std::string what = e.what();
+    const int s = run.failed_stage.load();
+    if (what.starts_with(input.string()) || s < 0) throw;
+    throw GeometryError(input.string() + ": " + stage_name(static_cast<Stage>(s)) + ": " + what);
+  }
   out.total_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   return out;
 }

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 #include <oneapi/tbb/global_control.h>
 
+#include <limits>
 #include <numbers>
 #include <set>
 
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/datasets/structured_grid.h"
+#include "hexflow/engine/cell_tables.h"
 #include "hexflow/kernels/frames/frame_field.h"
 #include "hexflow/kernels/tetgen/tetrahedralize.h"
 #include "pointset_fixture.h"
@@ -105,8 +107,14 @@ TEST(Extraction, CylinderPointSetIsDeterministicAndOnTheBoundary) {
   EXPECT_GT(static_cast<double>(one.points.size()), 0.85 * expected);
   EXPECT_LT(static_cast<double>(one.points.size()), 1.15 * expected);
   EXPECT_LT(one.singular_only_points, one.points.size() / 10);  // only around the singular lines
-  // Merged: no two points closer than the merge tolerance / sqrt(3) (brute force).
-  const double merge = 1e-2 * mean_edge_length(build_mesh_edges(mesh), mesh.points) / std::sqrt(3.0);
+  // Merged: no two points closer than the smallest local merge tolerance / sqrt(3) (brute force).
+  double shortest = std::numeric_limits<double>::infinity();
+  for (const Tet& c : mesh.tets) {
+    double len = 0;
+    for (const auto& [a, b] : kTetEdges) len += (mesh.points[c[a]] - mesh.points[c[b]]).norm();
+    shortest = std::min(shortest, len / 6);
+  }
+  const double merge = 1e-2 * shortest / std::sqrt(3.0);
   for (std::size_t a = 0; a < one.points.size(); ++a)
     for (std::size_t b = a + 1; b < one.points.size(); ++b) ASSERT_GT((one.points[a] - one.points[b]).norm(), merge);
   // Boundary points lie on the input surface; the others are inside.

@@ -1,11 +1,13 @@
 #include "hexflow/kernels/pointset/extraction.h"
 
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_reduce.h>
 #include <oneapi/tbb/parallel_scan.h>
 
 #include <Eigen/Dense>
 #include <atomic>
 #include <cmath>
+#include <limits>
 
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/errors.h"
@@ -190,7 +192,25 @@ PointSet extract_points(const TetMesh& mesh, const TetAdjacency& adjacency, cons
     out.oversized_tets += status[t] == static_cast<std::uint8_t>(Extractor::Status::Oversized) ? 1 : 0;
   }
 
-  const Deduplication dedup = deduplicate_points(pos, params.merge_tolerance * mean_edge_length);
+  // One tolerance, relative to the shortest local edge length (the mean edge of the smallest tet
+  // that produced a candidate): copies of a lattice point differ by rounding only and always
+  // merge, while no two distinct points of even the finest region are ever merged.
+  const double shortest = oneapi::tbb::parallel_reduce(
+      Range(0, nt, kGrainCheap), std::numeric_limits<double>::infinity(),
+      [&](const Range& r, double m) {
+        for (std::size_t t = r.begin(); t != r.end(); ++t) {
+          if (count[t] == 0) continue;
+          const Tet& c = mesh.tets[t];
+          double len = 0;
+          for (const auto& [a, b] : kTetEdges) len += (mesh.points[c[a]] - mesh.points[c[b]]).norm();
+          m = std::min(m, len / 6);
+        }
+        return m;
+      },
+      [](double a, double b) { return std::min(a, b); });  // min is exact: any order gives the same
+  const double tol = params.merge_tolerance * (shortest > 0 && std::isfinite(shortest) ? shortest : mean_edge_length);
+  out.merge_tolerance = tol;
+  const Deduplication dedup = deduplicate_points(pos, tol);
   // Flags of a kept point: the union over its cluster (order-independent atomic OR).
   std::vector<std::uint8_t> merged(total, 0);
   oneapi::tbb::parallel_for(Range(0, total, kGrainCheap), [&](const Range& r) {

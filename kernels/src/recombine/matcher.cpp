@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "detail/quality.h"
+#include "hexflow/engine/progress.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/kernels/recombine/recombine.h"
@@ -229,6 +230,7 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
   const std::size_t chunks = (nt + kMatchGrain - 1) / kMatchGrain;
   std::vector<std::vector<Candidate>> per_chunk(chunks);
   oneapi::tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ci) {
+    progress_tick();  // thread-safe hook: lets a front end show that matching goes on
     std::vector<Candidate>& out = per_chunk[ci];
     std::vector<Candidate> local;
     const std::size_t end = std::min(nt, (ci + 1) * kMatchGrain);

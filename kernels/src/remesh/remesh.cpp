@@ -1,5 +1,7 @@
 #include "hexflow/kernels/remesh/remesh.h"
 
+#include "hexflow/engine/progress.h"
+
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_reduce.h>
 #include <oneapi/tbb/parallel_sort.h>
@@ -187,6 +189,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   for (;;) {
     rdt = detail::restricted_delaunay(seeds, solid, kJitter * res.h);
     ++res.rounds;
+    progress_tick();
     const TriangleBvh tree(seeds, rdt.tris);
     const std::vector<double> d = distances(samples, tree);
     dist2 = max_of(d);

@@ -17,7 +17,8 @@ namespace hexflow::kernels {
 
 struct ExtractionParams {
   double face_tolerance = 1e-3;   ///< a lattice point this close (grid cells) outside a face still counts
-  double merge_tolerance = 1e-2;  ///< points closer than this fraction of the mean edge length merge
+  double merge_tolerance = 1e-2;  ///< points closer than this fraction of the shortest local edge
+                                  ///< length (mean edge of the smallest source tet) merge
   std::size_t max_points_per_tet = 4096;  ///< tets whose image spans more lattice cells are skipped
 };
 
@@ -40,6 +41,7 @@ struct PointSet {
   std::vector<TetId> source_tet;    ///< the tet whose candidate was kept
 
   std::size_t candidates = 0;          ///< lattice points found before merging
+  double merge_tolerance = 0;          ///< the absolute distance below which candidates merged
   std::size_t boundary_points = 0;
   std::size_t singular_only_points = 0;  ///< found only by singular tets
   std::size_t singular_tets = 0;       ///< tets with a singular facet (map of largest volume used)
