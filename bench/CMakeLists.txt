@@ -22,3 +22,7 @@ hexflow_set_warnings(bm_datasets)
 add_executable(bm_pointset micro/bm_pointset.cpp)
 target_link_libraries(bm_pointset PRIVATE hexflow::graph hexflow::datasets benchmark::benchmark)
 hexflow_set_warnings(bm_pointset)
+
+add_executable(bm_recombine micro/bm_recombine.cpp)
+target_link_libraries(bm_recombine PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
+hexflow_set_warnings(bm_recombine)
