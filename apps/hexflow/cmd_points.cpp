@@ -26,7 +26,8 @@ struct PointsArgs {
 int points(const PointsArgs& a, Streams io) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path out(a.out);
-  if (out.extension() != ".xyz") throw UsageError(out.string() + ": the point set is written as .xyz");
+  const bool vtu = out.extension() == ".vtu";
+  if (!vtu && out.extension() != ".xyz") throw UsageError(out.string() + ": the point set is written as .xyz or .vtu");
   io::check_writable(out, a.force);
   if (!a.report.empty()) io::check_writable(a.report, a.force);
   graph::FrameStageOptions fo;
@@ -36,14 +37,20 @@ int points(const PointsArgs& a, Streams io) {
   graph::PointSetOptions po;
   po.gamma = a.gamma;
   po.curl_correction = !a.no_curl;
+  po.compare_without_curl = !a.no_curl && !a.report.empty();  // the report gives both counts
   const kernels::FrameInput frames{fs.field.rotation, fs.field.size};
   const graph::PointSetStage ps =
       graph::run_point_set_stage(fs.input.mesh, build_tet_adjacency(fs.input.mesh), frames, po);
-  graph::write_point_set(out, ps.points, a.force);
+  if (vtu)
+    graph::write_point_set_vtu(out, ps.points, a.force);
+  else
+    graph::write_point_set(out, ps.points, a.force);
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.report.empty()) {
     nlohmann::json j = point_set_json(ps);
     j["input"] = {{"vertices", fs.input.mesh.points.size()}, {"tets", fs.input.mesh.tets.size()}};
+    j["singularities"]["pgp_singular_tets_without_curl_correction"] =
+        a.no_curl ? nlohmann::json(ps.pgp_singular_tets) : nlohmann::json(ps.pgp_singular_tets_without_curl);
     j["timings_s"] = {{"tet_input", fs.input.seconds},         {"frame_field", fs.seconds_frame_field},
                       {"curl_correction", ps.seconds_curl},   {"pgp", ps.seconds_pgp},
                       {"pointset", ps.seconds_extraction},    {"total", total}};
@@ -73,10 +80,10 @@ int points(const PointsArgs& a, Streams io) {
 
 Action add_points_command(CLI::App& app, CommonOptions& common, Streams io) {
   auto* cmd = app.add_subcommand("points", "Compute the point set P (stages 1-2: frame field, curl correction, PGP, "
-                                           "extraction) and write it as .xyz");
+                                           "extraction) and write it as .xyz or .vtu");
   auto a = std::make_shared<PointsArgs>();
   cmd->add_option("INPUT", a->in, "Tet mesh or closed surface")->required();
-  cmd->add_option("-o,--output", a->out, "Output .xyz (x y z on_boundary regular)")->required();
+  cmd->add_option("-o,--output", a->out, "Output .xyz (x y z on_boundary regular) or .vtu (ParaView)")->required();
   cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--size-field", a->size_field,

@@ -31,7 +31,22 @@ ParamSupport prepare_param_support(const TetMesh& mesh, const TetAdjacency& adja
   return s;
 }
 
+std::size_t count_pgp_singular_tets(const ParamSupport& s, const std::vector<kernels::IVec3>& translation) {
+  const std::vector<std::uint8_t> pgp_sing =
+      kernels::pgp_singular_triangles(s.triangles, s.transport.rotation, translation, s.ff_singular);
+  const std::size_t nt = s.mesh.tets.size();
+  const std::vector<std::uint8_t> ff_mask = kernels::singular_facet_mask(s.triangles, nt, s.ff_singular);
+  const std::vector<std::uint8_t> pgp_mask = kernels::singular_facet_mask(s.triangles, nt, pgp_sing);
+  std::size_t n = 0;
+  for (std::size_t t = 0; t < nt; ++t) n += (!ff_mask[t] && pgp_mask[t]) ? 1 : 0;
+  return n;
+}
+
 void run_curl_step(ParamSupport& s, const kernels::FrameInput& frames, const PointSetOptions& o, PointSetStage& out) {
+  if (o.compare_without_curl) {  // not timed with the stage: a diagnostic
+    const kernels::PgpResult plain = kernels::compute_pgp(s.mesh.points, s.edges, s.triangles, frames, s.transport, o.pgp);
+    out.pgp_singular_tets_without_curl = static_cast<std::int64_t>(count_pgp_singular_tets(s, plain.translation));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   kernels::CurlCorrectionParams p;
   p.gamma = o.curl_correction ? o.gamma : 0.0;
@@ -77,6 +92,53 @@ PointSetStage run_point_set_stage(const TetMesh& mesh, const TetAdjacency& adjac
   run_pgp_step(s, frames, options, out);
   run_extraction_step(s, options, out);
   return out;
+}
+
+void write_point_set_vtu(const std::filesystem::path& path, const kernels::PointSet& points, bool force) {
+  io::AtomicFile file(path, force);
+  const std::size_t n = points.points.size();
+  std::string text = fmt::format(
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n"
+      "<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+      n, n);
+  auto flush = [&] {
+    if (text.size() > (1u << 20)) {
+      file.write(text);
+      text.clear();
+    }
+  };
+  for (const Vec3& x : points.points) {
+    text += fmt::format("{:.17g} {:.17g} {:.17g}\n", x.x(), x.y(), x.z());
+    flush();
+  }
+  text += "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    text += fmt::format("{}\n", k);
+    flush();
+  }
+  text += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    text += fmt::format("{}\n", k + 1);
+    flush();
+  }
+  text += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";  // 1 = VTK_VERTEX
+  for (std::size_t k = 0; k < n; ++k) {
+    text += "1\n";
+    flush();
+  }
+  text += "</DataArray>\n</Cells>\n<PointData>\n";
+  for (const auto& [name, bit] : {std::pair{"on_boundary", kernels::kPointOnBoundary}, std::pair{"regular", kernels::kPointRegular}}) {
+    text += fmt::format("<DataArray type=\"UInt8\" Name=\"{}\" format=\"ascii\">\n", name);
+    for (std::size_t k = 0; k < n; ++k) {
+      text += (points.flags[k] & bit) ? "1\n" : "0\n";
+      flush();
+    }
+    text += "</DataArray>\n";
+  }
+  text += "</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  file.write(text);
+  file.commit();
 }
 
 void write_point_set(const std::filesystem::path& path, const kernels::PointSet& points, bool force) {

@@ -209,6 +209,13 @@ TEST_F(Cli, PointsOnABoxAreItsLattice) {
   // Never overwritten without --force; the output must be .xyz.
   expect_one_line_error(run({"points", box, "-o", path("p.xyz")}), 1, "p.xyz");
   expect_one_line_error(run({"points", box, "-o", path("p.mesh")}), 2, "p.mesh");
+  EXPECT_EQ(j["singularities"]["pgp_singular_tets_without_curl_correction"].get<std::size_t>(), 0u);
+  // The same set for ParaView: one vertex cell per point.
+  r = run({"points", box, "-o", path("p.vtu"), "--size", "0.25"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string vtu = test::read_file(path("p.vtu"));
+  EXPECT_NE(vtu.find("NumberOfPoints=\"225\" NumberOfCells=\"225\""), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"on_boundary\""), std::string::npos);
   expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--gamma", "-1"}), 2, "gamma");
 }
 

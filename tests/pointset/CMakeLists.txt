@@ -4,5 +4,6 @@ hexflow_add_test(test_pointset
   test_curl_correction.cpp
   test_spatial_hash.cpp
   test_extraction.cpp
+  test_frame_lattice.cpp
 )
-target_link_libraries(test_pointset PRIVATE hexflow::kernels hexflow::datasets)
+target_link_libraries(test_pointset PRIVATE hexflow::graph hexflow::datasets)

@@ -104,8 +104,8 @@ TEST(Extraction, CylinderPointSetIsDeterministicAndOnTheBoundary) {
   // V/h^3 + A/(2 h^2) + L/(4 h) points (A the area, L the length of the sharp edges).
   const double h = 0.2, area = model.exact_area, sharp = 2 * 2 * std::numbers::pi;
   const double expected = model.exact_volume / (h * h * h) + area / (2 * h * h) + sharp / (4 * h);
-  EXPECT_GT(static_cast<double>(one.points.size()), 0.85 * expected);
-  EXPECT_LT(static_cast<double>(one.points.size()), 1.15 * expected);
+  EXPECT_GT(static_cast<double>(one.points.size()), 0.95 * expected);
+  EXPECT_LT(static_cast<double>(one.points.size()), 1.05 * expected);
   EXPECT_LT(one.singular_only_points, one.points.size() / 10);  // only around the singular lines
   // Merged: no two points closer than the smallest local merge tolerance / sqrt(3) (brute force).
   double shortest = std::numeric_limits<double>::infinity();

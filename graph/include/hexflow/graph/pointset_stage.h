@@ -19,6 +19,9 @@ struct PointSetOptions {
   bool curl_correction = true;  ///< --no-curl-correction
   kernels::PgpParams pgp;
   kernels::ExtractionParams extraction;
+  /// Also solve PGP on the uncorrected g, to report the PGP-singular tets without correction
+  /// (one more PGP solve, before the correction is applied).
+  bool compare_without_curl = false;
 };
 
 /// What the steps share: the mesh's combinatorics and the per-edge transport.
@@ -39,6 +42,8 @@ struct PointSetStage {
   std::size_t ff_singular_triangles = 0, pgp_singular_triangles = 0;
   std::size_t ff_singular_tets = 0, pgp_singular_tets = 0;  ///< a tet counts as PGP-singular if
                                                             ///< FF-regular with a PGP-singular face
+  /// PGP-singular tets when PGP runs on the uncorrected g (compare_without_curl), else -1.
+  std::int64_t pgp_singular_tets_without_curl = -1;
   double seconds_curl = 0, seconds_pgp = 0, seconds_extraction = 0;
 };
 
@@ -53,6 +58,13 @@ void run_extraction_step(const ParamSupport& s, const PointSetOptions& o, PointS
 /// All of stage 2.
 PointSetStage run_point_set_stage(const TetMesh& mesh, const TetAdjacency& adjacency,
                                   const kernels::FrameInput& frames, const PointSetOptions& options);
+
+/// Tets that are FF-regular and have a PGP-singular face, for a parameterization (u, t).
+std::size_t count_pgp_singular_tets(const ParamSupport& s, const std::vector<kernels::IVec3>& translation);
+
+/// Writes P as VTK XML (.vtu, ASCII): one vertex cell per point, on_boundary and regular as
+/// point data, for ParaView; atomically.
+void write_point_set_vtu(const std::filesystem::path& path, const kernels::PointSet& points, bool force);
 
 /// Writes P as text, one point per line: "x y z on_boundary regular" (17 significant digits),
 /// atomically; `force` allows replacing an existing file.
