@@ -9,24 +9,14 @@
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "support/cli_run.h"
 #include "support/temp_dir.h"
 
 namespace hexflow {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "hexflow");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = apps::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using test::CliRun;
+CliRun run(std::vector<std::string> args) { return test::run_hexflow(std::move(args)); }
 
 // A user-facing error is exactly one line.
 void expect_one_line_error(const CliRun& r, int code, const std::string& needle) {

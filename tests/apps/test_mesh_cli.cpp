@@ -10,24 +10,14 @@
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "support/cli_run.h"
 #include "support/temp_dir.h"
 
 namespace hexflow {
 namespace {
 
-struct CliResult {
-  int code;
-  std::string out, err;
-};
-
-CliResult hexflow_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "hexflow");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = apps::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using test::CliRun;
+CliRun hexflow_cli(std::vector<std::string> args) { return test::run_hexflow(std::move(args)); }
 
 class MeshCli : public ::testing::Test {
  protected:
@@ -50,7 +40,7 @@ void expect_all_hexes(const HexDomMesh& m, std::size_t hexes, double volume) {
 
 TEST_F(MeshCli, BoxBecomesItsHexLattice) {
   // 2 x 1 x 1 box, hexes of 0.25: 8 x 4 x 4 of them on the 9 x 5 x 5 = 225 lattice points.
-  const CliResult r = hexflow_cli({"mesh", model("box", 0.5), "-o", path("box.mesh"), "--size", "0.25", "--report",
+  const CliRun r = hexflow_cli({"mesh", model("box", 0.5), "-o", path("box.mesh"), "--size", "0.25", "--report",
                              path("box.json"), "--dump", path("stages")});
   ASSERT_EQ(r.code, 0) << r.err;
   const HexDomMesh m = io::read_medit(path("box.mesh")).mesh;
@@ -77,7 +67,7 @@ TEST_F(MeshCli, BoxBecomesItsHexLattice) {
 }
 
 TEST_F(MeshCli, LBlockIsAllHexesWithItsConcaveEdge) {
-  const CliResult r = hexflow_cli({"mesh", model("lblock", 0.25), "-o", path("l.vtu"), "--size", "0.25", "--quiet"});
+  const CliRun r = hexflow_cli({"mesh", model("lblock", 0.25), "-o", path("l.vtu"), "--size", "0.25", "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
   expect_all_hexes(io::read_vtu(path("l.vtu")).mesh, 3u * 64u, 3.0);
@@ -86,7 +76,7 @@ TEST_F(MeshCli, LBlockIsAllHexesWithItsConcaveEdge) {
 TEST_F(MeshCli, SameBytesAtOneAndTwoThreads) {
   const std::string in = model("cylinder", 0.25);
   for (const char* t : {"1", "2"}) {
-    const CliResult r = hexflow_cli({"--threads", t, "mesh", in, "-o", path(std::string("c") + t + ".msh"), "--size", "0.25",
+    const CliRun r = hexflow_cli({"--threads", t, "mesh", in, "-o", path(std::string("c") + t + ".msh"), "--size", "0.25",
                                "--quiet", "--report", path(std::string("c") + t + ".json")});
     ASSERT_EQ(r.code, 0) << r.err;
   }
@@ -107,7 +97,7 @@ TEST_F(MeshCli, SameBytesAtOneAndTwoThreads) {
 }
 
 TEST_F(MeshCli, ErrorsAreOneLine) {
-  auto one_line = [](const CliResult& r, int code, const std::string& needle) {
+  auto one_line = [](const CliRun& r, int code, const std::string& needle) {
     EXPECT_EQ(r.code, code) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
@@ -123,7 +113,7 @@ TEST_F(MeshCli, ErrorsAreOneLine) {
   TriSurface open = datasets::make_model("box", 0.5).surface;
   open.tris.pop_back();
   io::write_off(dir / "open.off", open, {});
-  const CliResult r = hexflow_cli({"mesh", path("open.off"), "-o", path("open.mesh")});
+  const CliRun r = hexflow_cli({"mesh", path("open.off"), "-o", path("open.mesh")});
   EXPECT_NE(r.code, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "open.mesh"));

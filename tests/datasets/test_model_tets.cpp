@@ -8,6 +8,7 @@
 #include "hexflow/datasets/model_tets.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/tet_adjacency.h"
+#include "support/cli_run.h"
 #include "support/temp_dir.h"
 
 namespace hexflow {
@@ -69,19 +70,8 @@ TEST(ModelTets, EngineBlockCountFallsWithTheSize) {
   EXPECT_EQ(again.mesh.points, rb.mesh.points);
 }
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run(std::vector<std::string> args) {
-  args.insert(args.begin(), "hexflow");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = apps::run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using test::CliRun;
+CliRun run(std::vector<std::string> args) { return test::run_hexflow(std::move(args)); }
 
 TEST(GenCommand, WritesTetMeshesThatReadBack) {
   test::TempDir dir;
