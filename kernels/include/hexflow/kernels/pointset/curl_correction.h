@@ -1,6 +1,6 @@
 /// Curl correction (paper §2.4, algorithms.md §4): the minimum-norm per-edge corrections c_ij
 /// that make g + c closed around every FF-regular triangle and tangent to the boundary, then
-/// clamped to at most gamma |g_ij| per edge.
+/// clamped to at most gamma |g_ij| per edge, and scaled so that it never leaves the field less closed.
 ///
 /// Solved as CGNE: c = -A^T y with (A A^T) y = A g, by our Jacobi-preconditioned parallel CG on
 /// a matrix-free operator (A's closure rows are signed permutations, so only the triangle list
@@ -20,7 +20,7 @@ namespace hexflow::kernels {
 struct CurlCorrectionParams {
   double gamma = 0.35;       ///< max |c_ij| / |g_ij|; 0 turns the correction off
   double tolerance = 1e-4;   ///< relative residual of the CG solve (the clamp rounds it off anyway)
-  int max_iterations = 2000;
+  int max_iterations = 1000;  ///< the clamp makes a longer solve moot; `converged` says if it stopped early
   /// A boundary face constrains the frame axis within acos(aligned_cos) of its normal.
   double aligned_cos = 0.9238795325112867;  // cos(pi/8), as the PGP locks
 };
@@ -32,7 +32,8 @@ struct CurlCorrectionResult {
   std::size_t clamped_edges = 0;  ///< edges whose correction the gamma clamp shortened
   double curl_before = 0;         ///< |A g| (root of the summed squared closure/boundary defects)
   double residual_solved = 0;     ///< |A (g + c)| / |A g| of the unclamped solution
-  double residual_clamped = 0;    ///< |A (g + c)| / |A g| after the clamp
+  double residual_clamped = 0;    ///< |A (g + c)| / |A g| after the clamp and the scaling (<= 1)
+  double scale = 1;               ///< the clamped correction's scale minimizing |A (g + s c)|, in [0, 1]
   int iterations = 0;
   bool converged = false;
 };
