@@ -12,7 +12,7 @@ nlohmann::json point_set_json(const graph::PointSetStage& s) {
       {"curl_correction",
        {{"closure_rows", c.closure_rows}, {"boundary_rows", c.boundary_rows}, {"curl_before", c.curl_before},
         {"residual_solved", c.residual_solved}, {"residual_clamped", c.residual_clamped},
-        {"clamped_edges", c.clamped_edges}, {"scale", c.scale}, {"cg_iterations", c.iterations}, {"converged", c.converged}}},
+        {"clamped_edges", c.clamped_edges}, {"cg_iterations", c.iterations}, {"converged", c.converged}}},
       {"pgp",
        {{"locked_unknowns", p.locked_unknowns}, {"component_locks", p.component_locks},
         {"unreliable_vertices", p.unreliable_vertices}, {"cg_iterations", p.iterations},

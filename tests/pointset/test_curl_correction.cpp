@@ -116,9 +116,6 @@ TEST(CurlCorrection, GammaClampsEachEdge) {
   for (EdgeId e = 0; e < s.f.edges.num_edges(); ++e)
     EXPECT_LE(r.correction[e].norm(), 0.01 * s.t.gradient[e].norm() * (1 + 1e-12));
   EXPECT_GT(r.residual_clamped, r.residual_solved);
-  EXPECT_LE(r.residual_clamped, 1.0);  // never less closed than without correction
-  EXPECT_GT(r.scale, 0.0);
-  EXPECT_LE(r.scale, 1.0);
   p.gamma = 0;  // off
   const auto off = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
   for (const Vec3& c : off.correction) EXPECT_EQ(c.norm(), 0);

@@ -247,22 +247,6 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
     }
   });
   result.clamped_edges = deterministic_sum(ne, std::size_t{0}, [&](std::size_t e) { return std::size_t{clamped[e]}; });
-  // The clamp can turn a large correction into one that closes the field less than none at all
-  // (seen on CAD parts with many sharp edges): scale it by the s in [0, 1] that minimizes
-  // |A g + s A c|, so the corrected field is never less closed than the input.
-  std::vector<double> ac(a.rows());
-  a.apply(c, ac);
-  const double acac = dot(ac, ac);
-  const double s = acac > 0 ? std::clamp(-dot(ag, ac) / acac, 0.0, 1.0) : 0.0;
-  result.scale = s;
-  if (s < 1) {
-    oneapi::tbb::parallel_for(Range(0, ne, kGrainCheap), [&](const Range& rr) {
-      for (std::size_t e = rr.begin(); e != rr.end(); ++e) {
-        result.correction[e] *= s;
-        for (int d = 0; d < 3; ++d) c[3 * e + d] *= s;
-      }
-    });
-  }
   result.residual_clamped = relative_residual();
   return result;
 }

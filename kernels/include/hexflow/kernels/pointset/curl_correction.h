@@ -1,6 +1,6 @@
 /// Curl correction (paper §2.4, algorithms.md §4): the minimum-norm per-edge corrections c_ij
 /// that make g + c closed around every FF-regular triangle and tangent to the boundary, then
-/// clamped to at most gamma |g_ij| per edge, and scaled so that it never leaves the field less closed.
+/// clamped to at most gamma |g_ij| per edge.
 ///
 /// Solved as CGNE: c = -A^T y with (A A^T) y = A g, by our Jacobi-preconditioned parallel CG on
 /// a matrix-free operator (A's closure rows are signed permutations, so only the triangle list
@@ -32,8 +32,7 @@ struct CurlCorrectionResult {
   std::size_t clamped_edges = 0;  ///< edges whose correction the gamma clamp shortened
   double curl_before = 0;         ///< |A g| (root of the summed squared closure/boundary defects)
   double residual_solved = 0;     ///< |A (g + c)| / |A g| of the unclamped solution
-  double residual_clamped = 0;    ///< |A (g + c)| / |A g| after the clamp and the scaling (<= 1)
-  double scale = 1;               ///< the clamped correction's scale minimizing |A (g + s c)|, in [0, 1]
+  double residual_clamped = 0;    ///< |A (g + c)| / |A g| after the clamp
   int iterations = 0;
   bool converged = false;
 };
