@@ -31,14 +31,25 @@ ParamSupport prepare_param_support(const TetMesh& mesh, const TetAdjacency& adja
   return s;
 }
 
-std::size_t count_pgp_singular_tets(const ParamSupport& s, const std::vector<kernels::IVec3>& translation) {
-  const std::vector<std::uint8_t> pgp_sing =
-      kernels::pgp_singular_triangles(s.triangles, s.transport.rotation, translation, s.ff_singular);
+namespace {
+// PGP-singular triangles of (R, t) and the per-tet facet masks of both singularity kinds.
+struct SingularMasks {
+  std::vector<std::uint8_t> pgp_triangles, ff_tets, pgp_tets;
+};
+SingularMasks singular_masks(const ParamSupport& s, const std::vector<kernels::IVec3>& translation) {
+  SingularMasks m;
+  m.pgp_triangles = kernels::pgp_singular_triangles(s.triangles, s.transport.rotation, translation, s.ff_singular);
   const std::size_t nt = s.mesh.tets.size();
-  const std::vector<std::uint8_t> ff_mask = kernels::singular_facet_mask(s.triangles, nt, s.ff_singular);
-  const std::vector<std::uint8_t> pgp_mask = kernels::singular_facet_mask(s.triangles, nt, pgp_sing);
+  m.ff_tets = kernels::singular_facet_mask(s.triangles, nt, s.ff_singular);
+  m.pgp_tets = kernels::singular_facet_mask(s.triangles, nt, m.pgp_triangles);
+  return m;
+}
+}  // namespace
+
+std::size_t count_pgp_singular_tets(const ParamSupport& s, const std::vector<kernels::IVec3>& translation) {
+  const SingularMasks m = singular_masks(s, translation);
   std::size_t n = 0;
-  for (std::size_t t = 0; t < nt; ++t) n += (!ff_mask[t] && pgp_mask[t]) ? 1 : 0;
+  for (std::size_t t = 0; t < m.ff_tets.size(); ++t) n += (!m.ff_tets[t] && m.pgp_tets[t]) ? 1 : 0;
   return n;
 }
 
@@ -63,19 +74,16 @@ void run_pgp_step(const ParamSupport& s, const kernels::FrameInput& frames, cons
 
 void run_extraction_step(const ParamSupport& s, const PointSetOptions& o, PointSetStage& out) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<std::uint8_t> pgp_sing =
-      kernels::pgp_singular_triangles(s.triangles, s.transport.rotation, out.pgp.translation, s.ff_singular);
+  const SingularMasks sm = singular_masks(s, out.pgp.translation);
   const std::size_t nt = s.mesh.tets.size();
-  const std::vector<std::uint8_t> ff_mask = kernels::singular_facet_mask(s.triangles, nt, s.ff_singular);
-  const std::vector<std::uint8_t> pgp_mask = kernels::singular_facet_mask(s.triangles, nt, pgp_sing);
   std::vector<std::uint8_t> mask(nt);
   for (std::size_t t = 0; t < nt; ++t) {
-    mask[t] = ff_mask[t] | pgp_mask[t];
-    out.ff_singular_tets += ff_mask[t] ? 1 : 0;
-    out.pgp_singular_tets += (!ff_mask[t] && pgp_mask[t]) ? 1 : 0;
+    mask[t] = sm.ff_tets[t] | sm.pgp_tets[t];
+    out.ff_singular_tets += sm.ff_tets[t] ? 1 : 0;
+    out.pgp_singular_tets += (!sm.ff_tets[t] && sm.pgp_tets[t]) ? 1 : 0;
   }
   out.ff_singular_triangles = count_set(s.ff_singular);
-  out.pgp_singular_triangles = count_set(pgp_sing);
+  out.pgp_singular_triangles = count_set(sm.pgp_triangles);
   const kernels::Parameterization param{s.transport, out.pgp.translation, out.pgp.u, mask};
   out.points = kernels::extract_points(s.mesh, s.adjacency, s.edges, param, s.mean_edge, o.extraction);
   out.seconds_extraction = seconds_since(t0);

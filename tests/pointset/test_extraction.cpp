@@ -66,10 +66,10 @@ TEST(Extraction, CoarserFramesThanTheMesh) {
   EXPECT_EQ(r.points.points.size(), 4u * 3u * 3u);
 }
 
-TEST(Extraction, SingularTetsUseTheMapOfLargestVolume) {
-  // A map that folds in a single tet's neighbourhood must not produce points there: mark all
-  // facets singular and scramble u at one vertex; the regular result is recovered when the
-  // scrambled vertex's map is not chosen.
+TEST(Extraction, SingularTetsStillGiveTheLattice) {
+  // Every facet flagged singular: each tet takes the map of largest volume among its four; on a
+  // consistent parameterization they all agree, so the lattice is unchanged, every point
+  // flagged as found only by singular tets.
   Field f(datasets::make_structured_grid(2, 2, 2, 1.0), Eigen::Matrix3d::Identity(), 1.0);
   ChainResult r = run_chain(f);
   std::vector<std::uint8_t> all(f.mesh.tets.size(), 0xF);
