@@ -82,13 +82,25 @@ TEST(FrameField, CylinderFramesFollowTheAxisAndTheRadius) {
     EXPECT_LT(axis_angle(r.rotation[v], Vec3::UnitZ()), 5 * kDeg) << v;
     // Away from the axis the frames are radial. Minimizing the energy splits the index-1
     // singular line of the purely radial field into four index-1/4 lines (the O-grid of a
-    // hand-made hex mesh), so "away" means the outer 15% of the radius: measured 4.1 degrees
-    // there at h = 0.15 and 3.9 at h = 0.1, 7 degrees at rho = 0.8.
-    if (rho < 0.85) continue;
+    // hand-made hex mesh), so "away" means the outer 20% of the radius. Measured (worst angle
+    // per radius band): h = 0.15: 4.3 degrees in [0.80, 0.85), 3.4 beyond, 6.9 in [0.75, 0.80);
+    // h = 0.1: 3.9 in [0.75, 0.80), 5.1 in [0.70, 0.75).
+    if (rho < 0.8) continue;
     EXPECT_LT(axis_angle(r.rotation[v], Vec3(p.x(), p.y(), 0)), 5 * kDeg) << v << " rho " << rho;
     ++checked;
   }
   EXPECT_GT(checked, 1000u);
+}
+
+TEST(FrameField, ReportedEnergyAndSingularTetsMatchThePublicFunctions) {
+  // compute_frame_field works on its own vertex graph and order; the results must be those of
+  // the MeshEdges-based functions.
+  const TetMesh m = catalog_mesh("cylinder", 0.15);
+  const auto r = compute_frame_field(m, build_tet_adjacency(m), {});
+  const MeshEdges e = build_mesh_edges(m);
+  EXPECT_FALSE(r.singular_tets.empty());
+  EXPECT_EQ(r.singular_tets, ff_singular_tets(m, e, edge_rotations(e, r.rotation)));
+  EXPECT_NEAR(r.energy_final, frame_energy(e, r.rotation), 1e-9 * r.energy_final);
 }
 
 TEST(FrameField, OptimizationLowersTheEnergyOnEveryCatalogModel) {

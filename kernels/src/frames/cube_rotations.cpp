@@ -11,6 +11,9 @@ struct Tables {
   std::array<std::array<std::int8_t, 3>, 24> sign{};
   std::array<std::array<std::uint8_t, 24>, 24> product{};
   std::array<std::uint8_t, 24> inverse{};
+  // id of (the k-th permutation in lexicographic order, sign bits b: bit d set = sign[d] -1),
+  // -1 when the determinant is -1: closest_cube_rotation looks ids up instead of searching.
+  std::array<std::array<std::int8_t, 8>, 6> by_perm_sign{};
 
   int find(const std::array<std::uint8_t, 3>& p, const std::array<std::int8_t, 3>& s) const {
     for (int i = 0; i < 24; ++i)
@@ -49,6 +52,16 @@ struct Tables {
     for (int a = 0; a < 24; ++a)
       for (int b = 0; b < 24; ++b)
         if (product[a][b] == 0) inverse[a] = static_cast<std::uint8_t>(b);
+    std::array<std::uint8_t, 3> q = {0, 1, 2};
+    int k = 0;
+    do {
+      for (int bits = 0; bits < 8; ++bits) {
+        const std::array<std::int8_t, 3> s = {std::int8_t(bits & 1 ? -1 : 1), std::int8_t(bits & 2 ? -1 : 1),
+                                              std::int8_t(bits & 4 ? -1 : 1)};
+        by_perm_sign[k][bits] = static_cast<std::int8_t>(find(q, s));
+      }
+      ++k;
+    } while (std::next_permutation(q.begin(), q.end()));
   }
 };
 
@@ -71,29 +84,32 @@ CubeRotation CubeRotation::inverse() const { return {tables().inverse[id]}; }
 CubeRotation CubeRotation::operator*(CubeRotation o) const { return {tables().product[id][o.id]}; }
 
 CubeRotation closest_cube_rotation(const Eigen::Matrix3d& m) {
+  static constexpr int kPerm[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  static constexpr bool kOdd[6] = {false, true, true, false, false, true};
   const Tables& t = tables();
   double best = -std::numeric_limits<double>::infinity();
   int best_id = 0;
-  std::array<std::uint8_t, 3> p = {0, 1, 2};
-  do {
-    const int inversions = (p[0] > p[1]) + (p[0] > p[2]) + (p[1] > p[2]);
-    std::array<std::int8_t, 3> s;
-    int det = inversions % 2 ? -1 : 1;
-    int weakest = 0;
+  for (int k = 0; k < 6; ++k) {
+    const int* p = kPerm[k];
+    int bits = 0, negatives = 0, weakest = 0;
+    double a[3];
     for (int d = 0; d < 3; ++d) {
-      s[d] = m(d, p[d]) < 0 ? -1 : 1;
-      det *= s[d];
-      if (std::abs(m(d, p[d])) < std::abs(m(weakest, p[weakest]))) weakest = d;
+      const double v = m(d, p[d]);
+      if (v < 0) bits |= 1 << d, ++negatives;
+      a[d] = std::abs(v);
+      if (a[d] < a[weakest]) weakest = d;
     }
-    if (det < 0) s[weakest] = std::int8_t(-s[weakest]);
-    double score = 0;
-    for (int d = 0; d < 3; ++d) score += s[d] * m(d, p[d]);
-    const int id = t.find(p, s);
+    if ((negatives + kOdd[k]) % 2) {  // det -1: flip the weakest sign
+      bits ^= 1 << weakest;
+      a[weakest] = -a[weakest];
+    }
+    const double score = a[0] + a[1] + a[2];  // sum of sign * entry, in the same order as before
+    const int id = t.by_perm_sign[k][bits];
     if (score > best || (score == best && id < best_id)) {
       best = score;
       best_id = id;
     }
-  } while (std::next_permutation(p.begin(), p.end()));
+  }
   return CubeRotation::from_index(best_id);
 }
 

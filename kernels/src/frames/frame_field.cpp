@@ -1,14 +1,17 @@
 #include "hexflow/kernels/frames/frame_field.h"
 
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_sort.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "boundary_frames.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
-#include "hexflow/kernels/sparse/csr_assembly.h"
-#include "hexflow/kernels/sparse/pcg.h"
+#include "frame_system.h"
+#include "vertex_graph.h"
 
 namespace hexflow::kernels {
 
@@ -23,75 +26,35 @@ void for_each(std::size_t n, std::size_t grain, F&& f) {
   });
 }
 
-// Graph Laplacian (unit weights) restricted to the unknowns; edges to locked vertices only add
-// to the diagonal (their value goes to the right-hand side).
-class LaplacianSource final : public TripletSource {
- public:
-  LaplacianSource(const MeshEdges& e, const std::vector<index_t>& unknown) : e_(e), u_(unknown) {}
-  std::size_t num_items() const override { return e_.edges.size(); }
-  std::size_t count(std::size_t i) const override {
-    const bool a = u_[e_.edges[i][0]] != kInvalid, b = u_[e_.edges[i][1]] != kInvalid;
-    return a && b ? 4 : (a || b ? 1 : 0);
-  }
-  void emit(std::size_t i, std::span<Triplet> out) const override {
-    const index_t a = u_[e_.edges[i][0]], b = u_[e_.edges[i][1]];
-    std::size_t k = 0;
-    if (a != kInvalid) out[k++] = {a, a, 1.0};
-    if (b != kInvalid) out[k++] = {b, b, 1.0};
-    if (a != kInvalid && b != kInvalid) {
-      out[k++] = {a, b, -1.0};
-      out[k++] = {b, a, -1.0};
-    }
-  }
+// All vertices, the non-locked ones first, each group sorted by the Morton code of the position
+// in the bounding box (21 bits per axis), then by id.
+std::vector<VertId> morton_order(const TetMesh& mesh, const std::vector<FrameVertexKind>& kind) {
+  const std::size_t nv = mesh.points.size();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+  for (const Vec3& x : mesh.points) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  const Vec3 scale = (hi - lo).cwiseMax(Vec3::Constant(1e-300)).cwiseInverse() * double((1 << 21) - 1);
+  auto spread = [](std::uint64_t v) {  // bit b of v to bit 3b
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  std::vector<std::pair<std::uint64_t, VertId>> key(nv);
+  for_each(nv, kGrainCheap, [&](std::size_t v) {
+    const Vec3 f = (mesh.points[v] - lo).cwiseProduct(scale);
+    const std::uint64_t code = spread(std::uint64_t(f.x())) | spread(std::uint64_t(f.y())) << 1 | spread(std::uint64_t(f.z())) << 2;
+    key[v] = {code >> 1 | std::uint64_t{kind[v] == FrameVertexKind::Locked} << 63, static_cast<VertId>(v)};
+  });
+  oneapi::tbb::parallel_sort(key.begin(), key.end());
+  std::vector<VertId> order(nv);
+  for_each(nv, kGrainCheap, [&](std::size_t i) { order[i] = key[i].second; });
+  return order;
+}
 
- private:
-  const MeshEdges& e_;
-  const std::vector<index_t>& u_;
-};
-
-// (L (x) I9 + mu I + w^2 P) on the stacked 9-vectors of the unknowns; P projects a normal
-// vertex's coefficients orthogonally to its two free directions u0, u8.
-class FrameOperator final : public LinearOperator {
- public:
-  FrameOperator(const CsrMatrix& l, const std::vector<index_t>& normal_unknowns, const std::vector<SH9>& u0,
-                const std::vector<SH9>& u8, double w2)
-      : l_(l), nu_(normal_unknowns), u0_(u0), u8_(u8), w2_(w2) {}
-  std::size_t size() const override { return std::size_t{l_.rows} * kB; }
-  void set_shift(double mu) { mu_ = mu; }
-  void apply(std::span<const double> x, std::span<double> y) const override {
-    multiply(l_, x, y, kB);
-    if (mu_ != 0) for_each(y.size(), kGrainCheap, [&](std::size_t i) { y[i] += mu_ * x[i]; });
-    for_each(nu_.size(), kGrainCheap / 8, [&](std::size_t k) {
-      const std::size_t o = std::size_t{nu_[k]} * kB;
-      Eigen::Map<const SH9> xi(&x[o]);
-      Eigen::Map<SH9> yi(&y[o]);
-      yi += w2_ * (xi - u0_[k].dot(xi) * u0_[k] - u8_[k].dot(xi) * u8_[k]);
-    });
-  }
-  std::vector<double> inverse_diagonal() const {
-    const std::vector<double> d = diagonal(l_);
-    std::vector<double> inv(size());
-    for_each(l_.rows, kGrainCheap, [&](std::size_t u) {
-      for (int c = 0; c < kB; ++c) inv[u * kB + c] = d[u] + mu_;
-    });
-    for_each(nu_.size(), kGrainCheap, [&](std::size_t k) {
-      for (int c = 0; c < kB; ++c)
-        inv[std::size_t{nu_[k]} * kB + c] += w2_ * (1 - u0_[k][c] * u0_[k][c] - u8_[k][c] * u8_[k][c]);
-    });
-    for (double& v : inv) v = 1 / v;
-    return inv;
-  }
-
- private:
-  const CsrMatrix& l_;
-  const std::vector<index_t>& nu_;
-  const std::vector<SH9>& u0_;
-  const std::vector<SH9>& u8_;
-  double w2_;
-  double mu_ = 0;
-};
-
-std::vector<double> vertex_sizes(const TetMesh& mesh, const MeshEdges& edges, const FrameFieldParams& p) {
+std::vector<double> vertex_sizes(const TetMesh& mesh, double mean_edge, const FrameFieldParams& p) {
   std::vector<double> h;
   if (!p.vertex_size.empty()) {
     if (p.vertex_size.size() != mesh.points.size())
@@ -99,7 +62,7 @@ std::vector<double> vertex_sizes(const TetMesh& mesh, const MeshEdges& edges, co
                        std::to_string(mesh.points.size()) + " vertices");
     h = p.vertex_size;
   } else {
-    h.assign(mesh.points.size(), p.size > 0 ? p.size : mean_edge_length(edges, mesh.points));
+    h.assign(mesh.points.size(), p.size > 0 ? p.size : mean_edge);
   }
   for (std::size_t v = 0; v < h.size(); ++v)
     if (!(h[v] > 0) || !std::isfinite(h[v]))
@@ -112,100 +75,96 @@ std::vector<double> vertex_sizes(const TetMesh& mesh, const MeshEdges& edges, co
 FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& adjacency, const FrameFieldParams& p) {
   const std::size_t nv = mesh.points.size();
   FrameFieldResult res;
-  const MeshEdges edges = build_mesh_edges(mesh);
-  res.size = vertex_sizes(mesh, edges, p);
   detail::BoundaryFrames bf = detail::classify_boundary(mesh, adjacency, p.feature_cos);
+  // Everything below works in one vertex order: the unknowns (non-locked vertices) first, as
+  // rows 0 .. nu-1, in Morton order of their positions. The solver's cost is the neighbour
+  // reads of its products; the input order (TetGen's insertion order) scatters them over the
+  // whole vector, a spatial order keeps them in cache (2x fewer cycles per product, measured).
+  // Ties break by vertex id, so the order depends on the mesh alone.
+  const detail::VertexGraph g = detail::build_vertex_graph(mesh, morton_order(mesh, bf.kind));
+  res.size = vertex_sizes(mesh, detail::graph_mean_edge_length(g, mesh.points), p);
   res.kind = bf.kind;
-
-  // Unknowns: every non-locked vertex, in vertex order.
-  std::vector<index_t> unknown(nv, kInvalid), normal_unknowns;
-  std::vector<VertId> vertex_of;
-  for (VertId v = 0; v < nv; ++v) {
-    if (bf.kind[v] == FrameVertexKind::Locked) {
-      ++res.num_locked_vertices;
-      continue;
-    }
-    unknown[v] = static_cast<index_t>(vertex_of.size());
-    vertex_of.push_back(v);
-    if (bf.kind[v] == FrameVertexKind::Normal) normal_unknowns.push_back(unknown[v]);
-  }
-  res.num_normal_vertices = normal_unknowns.size();
-  const std::size_t nu = vertex_of.size();
+  std::size_t nu = 0;
+  while (nu < nv && bf.kind[g.at[nu]] != FrameVertexKind::Locked) ++nu;
+  res.num_locked_vertices = nv - nu;
 
   // Relaxed normal constraint: q = D(R_n)(sqrt(7/12) e4 + c0 e0 + c8 e8) with free c0, c8.
-  std::vector<SH9> u0(normal_unknowns.size()), u8(normal_unknowns.size()), target(normal_unknowns.size());
-  for_each(normal_unknowns.size(), 256, [&](std::size_t k) {
-    const Mat3 rn = rotation_to_z(bf.normal[vertex_of[normal_unknowns[k]]]);
+  const double w2 = p.boundary_weight * p.boundary_weight;
+  detail::FrameSystem sys;
+  sys.w2 = w2;
+  sys.normal_slot.assign(nu, kInvalid);
+  std::vector<index_t> normal_unknowns;
+  for (std::size_t u = 0; u < nu; ++u)
+    if (bf.kind[g.at[u]] == FrameVertexKind::Normal) {
+      sys.normal_slot[u] = static_cast<index_t>(normal_unknowns.size());
+      normal_unknowns.push_back(static_cast<index_t>(u));
+    }
+  res.num_normal_vertices = normal_unknowns.size();
+  const std::size_t nn = normal_unknowns.size();
+  sys.u0.resize(nn), sys.u8.resize(nn);
+  std::vector<SH9> target(nn);
+  std::vector<Mat3> normal_frame(nn);
+  for_each(nn, 256, [&](std::size_t k) {
+    normal_frame[k] = rotation_to_z(bf.normal[g.at[normal_unknowns[k]]]);
     SH9 e = SH9::Zero();
     e[0] = 1;
-    u0[k] = sh4_rotate(rn, e);
+    sys.u0[k] = sh4_rotate(normal_frame[k], e);
     e[0] = 0, e[8] = 1;
-    u8[k] = sh4_rotate(rn, e);
+    sys.u8[k] = sh4_rotate(normal_frame[k], e);
     e[8] = 0, e[4] = std::sqrt(7.0 / 12);
-    target[k] = sh4_rotate(rn, e);
+    target[k] = sh4_rotate(normal_frame[k], e);
   });
 
+  // Frames and SH vectors by row; locked rows keep their fixed frame.
   std::vector<Mat3> rot(nv, Mat3::Identity());
   std::vector<SH9> q(nv);
-  for_each(nv, kGrainCheap, [&](std::size_t v) {
-    if (bf.kind[v] == FrameVertexKind::Locked) rot[v] = bf.locked[v];
-    q[v] = sh4_of_frame(rot[v]);
+  for_each(nv, kGrainCheap, [&](std::size_t i) {
+    if (i >= nu) rot[i] = bf.locked[g.at[i]];
+    q[i] = sh4_of_frame(rot[i]);
   });
 
-  // Right-hand side parts that do not change: locked neighbours and the normal targets.
-  const double w2 = p.boundary_weight * p.boundary_weight;
+  // The system straight from the graph: row u's unknown neighbours are a prefix of its sorted
+  // row (locked rows come last), the rest are locked values for the right-hand side.
   std::vector<double> rhs_fixed(nu * kB, 0.0);
+  sys.degree.resize(nu);
+  sys.ptr.assign(nu + 1, 0);
+  std::vector<std::size_t> prefix(nu);
   for_each(nu, kGrainCheap / 8, [&](std::size_t u) {
-    const VertId v = vertex_of[u];
+    const std::size_t first = g.ptr[u], last = g.ptr[u + 1];
+    std::size_t e = first;
+    while (e < last && g.nbr[e] < nu) ++e;
+    prefix[u] = e - first;
+    sys.degree[u] = double(last - first);
     Eigen::Map<SH9> r(&rhs_fixed[u * kB]);
-    for (std::size_t k = edges.vertex_ptr[v]; k < edges.vertex_ptr[v + 1]; ++k) {
-      const VertId w = edges.other(edges.vertex_edge[k], v);
-      if (unknown[w] == kInvalid) r += q[w];
-    }
+    for (; e < last; ++e) r += q[g.nbr[e]];
+    if (const index_t k = sys.normal_slot[u]; k != kInvalid) r += w2 * target[k];
   });
-  for_each(normal_unknowns.size(), kGrainCheap, [&](std::size_t k) {
-    Eigen::Map<SH9>(&rhs_fixed[std::size_t{normal_unknowns[k]} * kB]) += w2 * target[k];
-  });
+  for (std::size_t u = 0; u < nu; ++u) sys.ptr[u + 1] = sys.ptr[u] + prefix[u];
+  sys.nbr.resize(sys.ptr[nu]);
+  for_each(nu, kGrainCheap, [&](std::size_t u) { std::copy_n(g.nbr.data() + g.ptr[u], prefix[u], sys.nbr.data() + sys.ptr[u]); });
 
-  const CsrMatrix lap = assemble_csr(static_cast<index_t>(nu), static_cast<index_t>(nu), LaplacianSource(edges, unknown));
-  FrameOperator op(lap, normal_unknowns, u0, u8, w2);
   std::vector<double> x(nu * kB, 0.0), rhs(nu * kB);
-
-  PcgWorkspace workspace;
-  std::vector<double> inv;
-  double inv_mu = -1;
+  detail::FrameCgWorkspace workspace;
   auto solve = [&](double mu, double tolerance) {
-    op.set_shift(mu);
-    if (mu != inv_mu) inv = op.inverse_diagonal(), inv_mu = mu;
-    const PcgResult r = solve_pcg(op, inv, rhs, x, {tolerance, 20000}, &workspace);
+    const detail::FrameCgResult r = detail::solve_frame_system(sys, mu, rhs, x, tolerance, 20000, workspace);
     res.cg_iterations += r.iterations;
     res.cg_residual = r.relative_residual;
   };
   // Projection of the solution onto valid frames; the previous frame seeds the search.
   // Normal vertices in closed form: their frames are R_n Rz(theta), and the components of
   // D(R_n)^T t on e0 and e8 are u0.t and u8.t (D is orthogonal), so theta needs no rotation.
-  std::vector<index_t> normal_slot(nu, kInvalid);
-  std::vector<Mat3> normal_frame(normal_unknowns.size());
-  for (std::size_t k = 0; k < normal_unknowns.size(); ++k) {
-    normal_slot[normal_unknowns[k]] = static_cast<index_t>(k);
-    normal_frame[k] = rotation_to_z(bf.normal[vertex_of[normal_unknowns[k]]]);
-  }
   auto project = [&](std::vector<Mat3>& out, std::vector<SH9>& qout, bool warm) {
     for_each(nu, 64, [&](std::size_t u) {
-      const VertId v = vertex_of[u];
       const SH9 t = Eigen::Map<const SH9>(&x[u * kB]);
       if (t.norm() > 1e-12) {
-        if (const index_t k = normal_slot[u]; k != kInvalid)
-          out[v] = normal_frame[k] * rotation_z(0.25 * std::atan2(u0[k].dot(t), u8[k].dot(t)));
+        if (const index_t k = sys.normal_slot[u]; k != kInvalid)
+          out[u] = normal_frame[k] * rotation_z(0.25 * std::atan2(sys.u0[k].dot(t), sys.u8[k].dot(t)));
         else
-          out[v] = sh4_project(t, warm ? &rot[v] : nullptr);
+          out[u] = sh4_project(t, warm ? &rot[u] : nullptr);
+      } else {
+        out[u] = rot[u];  // nothing to project: keep the current frame
       }
-      qout[v] = sh4_of_frame(out[v]);
-    });
-  };
-  auto energy_of = [&](const std::vector<SH9>& qq) {
-    return deterministic_sum(edges.edges.size(), 0.0, [&](std::size_t e) {
-      return (qq[edges.edges[e][0]] - qq[edges.edges[e][1]]).squaredNorm();
+      qout[u] = sh4_of_frame(out[u]);
     });
   };
 
@@ -213,26 +172,22 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
   rhs = rhs_fixed;
   if (nu) solve(0.0, p.cg_tolerance);
   project(rot, q, false);
-  res.energy_initial = res.energy_final = energy_of(q);
+  res.energy_initial = res.energy_final = detail::graph_energy(g, q);
 
   // Rounds: a short implicit diffusion of the projected field, then projection again.
-  double degree = 0;
-  for (std::size_t u = 0; u < nu; ++u) degree += double(lap.row_ptr[u + 1] - lap.row_ptr[u] - 1);
-  const double mu = nu ? p.round_shift * degree / double(nu) : 0;
+  const double mu = nu ? p.round_shift * double(sys.nbr.size()) / double(nu) : 0;
   std::vector<Mat3> trial_rot(rot);
   std::vector<SH9> trial_q(q);
   for (int round = 0; round < p.max_rounds && nu; ++round) {
     for_each(nu, kGrainCheap / 8, [&](std::size_t u) {
-      const SH9 qi = q[vertex_of[u]];
       for (int c = 0; c < kB; ++c) {
-        rhs[u * kB + c] = rhs_fixed[u * kB + c] + mu * qi[c];
-        x[u * kB + c] = qi[c];
+        rhs[u * kB + c] = rhs_fixed[u * kB + c] + mu * q[u][c];
+        x[u * kB + c] = q[u][c];
       }
     });
     solve(mu, p.round_cg_tolerance);
-    trial_rot = rot;
     project(trial_rot, trial_q, true);
-    const double e = energy_of(trial_q);
+    const double e = detail::graph_energy(g, trial_q);
     if (!(e < res.energy_final)) break;
     const double gain = (res.energy_final - e) / res.energy_final;
     rot.swap(trial_rot);
@@ -242,8 +197,9 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
     if (gain < p.min_relative_gain) break;
   }
 
-  res.rotation = std::move(rot);
-  res.singular_tets = ff_singular_tets(mesh, edges, edge_rotations(edges, res.rotation));
+  res.rotation.resize(nv);
+  for_each(nv, kGrainCheap, [&](std::size_t i) { res.rotation[g.at[i]] = rot[i]; });
+  res.singular_tets = detail::graph_singular_tets(mesh, g, res.rotation);
   return res;
 }
 

@@ -83,15 +83,17 @@ SH9 sh4_reference() {
 }
 
 SH9 sh4_of_frame(const Mat3& q) {
+  // The 15 coefficients of sum_a (Q_a . v)^4 in kMonomials order, spelled out (hot: called
+  // per vertex and per projection step).
   Eigen::Matrix<double, 15, 1> c = Eigen::Matrix<double, 15, 1>::Zero();
   for (int a = 0; a < 3; ++a) {
     const double x = q(0, a), y = q(1, a), z = q(2, a);
-    const double px[5] = {1, x, x * x, x * x * x, x * x * x * x}, py[5] = {1, y, y * y, y * y * y, y * y * y * y},
-                 pz[5] = {1, z, z * z, z * z * z, z * z * z * z};
-    for (int m = 0; m < 15; ++m)
-      c[m] += kMultinomial[m] * px[kMonomials[m][0]] * py[kMonomials[m][1]] * pz[kMonomials[m][2]];
+    const double x2 = x * x, y2 = y * y, z2 = z * z;
+    c[0] += x2 * x2, c[1] += 4 * x2 * x * y, c[2] += 4 * x2 * x * z, c[3] += 6 * x2 * y2, c[4] += 12 * x2 * y * z;
+    c[5] += 6 * x2 * z2, c[6] += 4 * x * y2 * y, c[7] += 12 * x * y2 * z, c[8] += 12 * x * y * z2, c[9] += 4 * x * z2 * z;
+    c[10] += y2 * y2, c[11] += 4 * y2 * y * z, c[12] += 6 * y2 * z2, c[13] += 4 * y * z2 * z, c[14] += z2 * z2;
   }
-  return sampling().quartic_to_sh * c;
+  return sampling().quartic_to_sh.lazyProduct(c);  // inline product: Eigen would call its gemv kernel
 }
 
 SH9 sh4_rotate(const Mat3& r, const SH9& t) {
@@ -158,21 +160,39 @@ Mat3 sh4_project(const SH9& t_in, const Mat3* seed, ProjectionStats* stats) {
   else
     for (const Mat3& s : seeds) consider(s);
 
-  // Gauss-Newton: J^T J = (20/3) I for the tangents of any valid frame vector.
+  // Newton on SO(3) with the exact Hessian H_ab = <t, L_a L_b q> (symmetrized) where it is
+  // negative definite (near the optimum: 2-4 steps instead of ~12), else the Gauss-Newton
+  // step (3/20) g (J^T J = (20/3) I for the tangents of any valid frame vector).
   Mat3 r = best;
   SH9 q = sh4_of_frame(r);
   double score = t.dot(q);
   int it = 0;
   bool converged = false;
   for (; it < 200; ++it) {
-    const Vec3 g = sh4_tangents(q).transpose() * t;
+    const Eigen::Matrix<double, 9, 3> tq = sh4_tangents(q);
+    const Vec3 g = tq.transpose() * t;
     if (g.norm() < 1e-10) {
       converged = true;
       break;
     }
-    const Mat3 next = rotation_exp(0.15 * g) * r;  // 3/20 * g
-    const SH9 qn = sh4_of_frame(next);
-    const double sn = t.dot(qn);
+    Mat3 h;
+    for (int b = 0; b < 3; ++b) h.col(b) = sh4_tangents(tq.col(b)).transpose() * t;
+    const Mat3 neg_h = -0.5 * (h + h.transpose());
+    const Eigen::LLT<Mat3> llt(neg_h);
+    const Vec3 gn = 0.15 * g;  // 3/20 * g
+    Mat3 next;
+    SH9 qn;
+    double sn = -2;
+    if (llt.info() == Eigen::Success) {
+      next = rotation_exp(llt.solve(g)) * r;
+      qn = sh4_of_frame(next);
+      sn = t.dot(qn);
+    }
+    if (!(sn > score)) {
+      next = rotation_exp(gn) * r;
+      qn = sh4_of_frame(next);
+      sn = t.dot(qn);
+    }
     if (sn <= score) {  // no more gain at double precision
       converged = true;
       break;
@@ -181,9 +201,10 @@ Mat3 sh4_project(const SH9& t_in, const Mat3* seed, ProjectionStats* stats) {
     q = qn;
     score = sn;
   }
-  // Re-orthonormalize against drift from the products of exponentials.
-  Eigen::JacobiSVD<Mat3> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  r = svd.matrixU() * svd.matrixV().transpose();
+  // Re-orthonormalize against drift from the products of exponentials: one Newton step of the
+  // polar decomposition, r <- r (3 I - r^T r) / 2, exact to second order in the drift (about
+  // 1e-15 here), so it matches an SVD at a fraction of its cost.
+  r = 0.5 * r * (3 * Mat3::Identity() - r.transpose() * r);
   if (stats) {
     stats->iterations = it;
     stats->converged = converged;
