@@ -7,6 +7,7 @@
 #include "hexflow/cli.h"
 #include "hexflow/datasets/model_tets.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/engine/self_intersection.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "support/cli_run.h"
 #include "support/temp_dir.h"
@@ -29,6 +30,8 @@ struct Target {
   const char* model;
   std::size_t tets;
 };
+// Else gtest prints the struct's bytes (the name pointer among them) into the ctest names.
+void PrintTo(const Target& t, std::ostream* os) { *os << t.model << "_" << t.tets; }
 
 class TetTarget : public ::testing::TestWithParam<Target> {};
 
@@ -45,7 +48,29 @@ TEST_P(TetTarget, CountIsWithinTwentyPercent) {
 
 INSTANTIATE_TEST_SUITE_P(Few, TetTarget,
                          ::testing::Values(Target{"lblock", 8000}, Target{"cylinder", 30000}, Target{"tube", 12000},
-                                           Target{"engine_block", 50000}));
+                                           Target{"engine_block", 50000}),
+                         // Named by model and count (the default printer shows the struct's bytes, a pointer
+                         // among them, so the test names changed from build to build).
+                         [](const ::testing::TestParamInfo<Target>& i) {
+                           return std::string(i.param.model) + "_" + std::to_string(i.param.tets);
+                         });
+
+// The bottom of the engine block's range (issue 3: 20 k to 10 M+ tets): at 20 k tets it is meshed
+// from its coarsest surface (voxel 0.18, adaptivity 0.8) and is still an engine block: the four
+// bores, the crank tunnel's two ends and the crankcase opening are the seven openings of one
+// cavity, genus 6 (Euler characteristic -10); the coolant channels are left out at this voxel.
+TEST(ModelTets, EngineBlockReachesTwentyThousandTetsWithItsBoresAndTunnel) {
+  datasets::ModelTetsParams p;
+  p.target_tets = 20000;
+  const datasets::ModelTets r = datasets::make_model_tets("engine_block", p);
+  EXPECT_NEAR(double(r.mesh.tets.size()), 20000.0, 0.2 * 20000) << r.runs.size() << " runs, size " << r.size;
+  expect_valid_tets(r, "engine_block 20000");
+  const TriSurface& s = r.model.surface;
+  const SurfaceCheck c = check_surface(s);
+  EXPECT_EQ(static_cast<long>(s.points.size()) - static_cast<long>(c.num_edges) + static_cast<long>(s.tris.size()),
+            -10);
+  EXPECT_EQ(find_self_intersections(s).count, 0u);
+}
 
 TEST(ModelTets, InitialSizeFollowsTheVolume) {
   EXPECT_NEAR(datasets::size_for_tets(8, 1000), 2 * datasets::size_for_tets(1, 1000), 1e-12);

@@ -30,11 +30,9 @@ using LeafT = FloatTree::LeafNodeType;
 constexpr int kLeafDim = static_cast<int>(LeafT::DIM);  // 8
 /// Narrow-band half width in voxels (OpenVDB's default for level sets).
 constexpr double kHalfWidth = 3.0;
-/// Isovalues tried in turn, in voxels, when a surface fails its checks.
 /// Vertex jitter, in voxels (see jitter()).
 constexpr double kJitter = 1e-6;
-/// Adaptivity of volumeToMesh where the voxel is capped by the part's max_voxel.
-constexpr double kMaxAdaptivity = 0.6;
+/// Isovalues tried in turn, in voxels, when a surface fails its checks.
 constexpr std::array<double, 7> kIsoTries = {0, 0.02, -0.02, 0.05, -0.05, 0.1, -0.1};
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
@@ -244,7 +242,7 @@ CsgSurface make_csg_surface(std::string_view name, double size) {
   out.voxel = part.info.voxel_for(h);
   // Sizes coarser than the finest voxel that keeps the features: merge flat regions into larger
   // polygons instead of coarsening the voxels (else TetGen's tets follow the fine boundary).
-  out.adaptivity = std::min(kMaxAdaptivity, 0.5 * (h / out.voxel - 1));
+  out.adaptivity = std::min(part.info.max_adaptivity, 0.5 * (h / out.voxel - 1));
   const FloatGrid::Ptr grid = sample_level_set(*part.sdf_at(out.voxel), part.bounds, out.voxel);
   std::string problems;
   for (double iso : kIsoTries) {

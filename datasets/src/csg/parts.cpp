@@ -177,6 +177,10 @@ PartDefinition engine_block() {
   part.info.volume = 22.8386;
   part.info.coarse_volume = 23.6264;
   part.info.detail_voxel = 0.1;
+  // TetGen makes 15-35 tets per surface triangle at coarse sizes: at adaptivity 0.6 the surface
+  // (1.5 k triangles) alone needs ~24 k tets, at 0.8 it has 1.16 k and the floor is 16 k, with
+  // the same genus (every bore and the tunnel kept). At 1.0 the walls sag (-9% volume).
+  part.info.max_adaptivity = 0.8;
   part.coarse_sdf = coarse;
   return part;
 }

@@ -31,6 +31,9 @@ struct CsgPartInfo {
   /// (infinity: one level); coarse_volume is then the solid's volume.
   double detail_voxel = std::numeric_limits<double>::infinity();
   double coarse_volume = std::numeric_limits<double>::quiet_NaN();
+  /// volumeToMesh adaptivity reached at sizes >= (1 + 2 max_adaptivity) max_voxel. 0.6 by default:
+  /// at 0.8 the gear's surface passes every check but TetGen does not finish on it.
+  double max_adaptivity = 0.6;
 
   /// Volume of the solid meshed at `voxel` (the level of detail it selects).
   double volume_at(double voxel) const { return voxel > detail_voxel ? coarse_volume : volume; }
@@ -56,7 +59,7 @@ struct CsgSurface {
 };
 
 /// Meshes part `name` with voxel min(size, max_voxel) (size <= 0: the part's default) and
-/// volumeToMesh adaptivity 0, or min(0.6, (size / voxel - 1) / 2) where size > max_voxel (flat
+/// volumeToMesh adaptivity 0, or min(max_adaptivity, (size / voxel - 1) / 2) where size > max_voxel (flat
 /// regions merged into larger polygons, so that coarse sizes give coarse surfaces). Output is
 /// deterministic (same bytes at any thread count). Throws UsageError for an unknown name,
 /// InternalError if no try gives a valid surface.
