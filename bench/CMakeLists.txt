@@ -3,7 +3,7 @@ add_executable(bm_mesh_core micro/bm_mesh_core.cpp)
 target_link_libraries(bm_mesh_core PRIVATE hexflow::datasets hexflow::engine benchmark::benchmark)
 hexflow_set_warnings(bm_mesh_core)
 
-add_executable(hexflow-bench-core runners/core_memory.cpp runners/peak_memory.cpp)
+add_executable(hexflow-bench-core runners/core_memory.cpp)
 target_link_libraries(hexflow-bench-core PRIVATE hexflow::datasets hexflow::engine fmt::fmt)
 hexflow_set_warnings(hexflow-bench-core)
 

@@ -6,6 +6,7 @@ add_library(hexflow_graph
   src/pointset_stage.cpp
   src/pipeline.cpp
   src/recombine_stage.cpp
+  src/check_stage.cpp
 )
 add_library(hexflow::graph ALIAS hexflow_graph)
 target_include_directories(hexflow_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -15,6 +15,9 @@ add_library(hexflow_kernels
   src/frames/boundary_frames.cpp
   src/frames/frame_field.cpp
   src/frames/singularities.cpp
+  src/check/cell_corners.cpp
+  src/check/face_matching.cpp
+  src/check/mesh_check.cpp
 )
 add_library(hexflow::kernels ALIAS hexflow_kernels)
 target_include_directories(hexflow_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -3,7 +3,8 @@
 # (the catalog's L-shaped block) end to end: the model is generated as a closed surface,
 # tetrahedralized (the paper's "tet input"), then `hexflow mesh` runs the whole method (frame
 # field, curl correction, PGP, point set, boundary remeshing, T', recombination) and writes the
-# hex-dominant mesh, a JSON report of every stage and the intermediates.
+# hex-dominant mesh, a JSON report of every stage and the intermediates, prints the paper's
+# Table I row and checks the result against the input.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -15,5 +16,5 @@ hexflow="$root/build/bin/hexflow"
 "$hexflow" tetrahedralize "$out/model.off" -o "$out/model.mesh" --force
 "$hexflow" info "$out/model.mesh"
 "$hexflow" mesh "$out/model.mesh" -o "$out/hexdom.mesh" --report "$out/report.json" --dump "$out/stages" --force
-"$hexflow" info "$out/hexdom.mesh"
+"$hexflow" check "$out/hexdom.mesh" --ref "$out/model.off"
 echo "results in $out: hexdom.mesh (open it in Gmsh or convert it to .vtu with 'hexflow convert'), report.json, stages/"

@@ -37,6 +37,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   reg(add_points_command);
   reg(add_gen_command);
   reg(add_recombine_command);
+  reg(add_check_command);
 
   // CLI11 reports a mistyped subcommand as "a subcommand is required": name it instead.
   for (int i = 1; i < argc; ++i) {

@@ -1,5 +1,6 @@
 // hexflow mesh INPUT -o OUTPUT: the whole method (the flow graph of graph/pipeline.h).
 #include <fmt/format.h>
+#include <oneapi/tbb/global_control.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -20,6 +21,43 @@ struct MeshArgs {
   double size = 0, gamma = 0.35, epsilon = 0.2;
   bool no_curl = false, no_prisms = false, no_pyramids = false, quiet = false, force = false;
 };
+
+nlohmann::json options_json(const MeshArgs& a) {
+  return {{"input", a.in},
+          {"output", a.out},
+          {"size", a.size > 0 ? nlohmann::json(a.size) : nlohmann::json("average input edge")},
+          {"size_field", a.size_field},
+          {"gamma", a.gamma},
+          {"curl_correction", !a.no_curl},
+          {"epsilon", a.epsilon},
+          {"prisms", !a.no_prisms},
+          {"pyramids", !a.no_pyramids},
+          {"dump", a.dump}};
+}
+
+// The paper's Table I columns (one header line, one row), then counts, check and memory.
+void print_summary(std::ostream& out, const MeshArgs& a, const graph::PipelineResult& r) {
+  const PaperRow p = paper_row(r);
+  const auto& s = r.recombined.stats;
+  auto cells = [&](CellType t) { return s.cells[static_cast<std::size_t>(t)]; };
+  const std::string model = std::filesystem::path(a.in).stem().string();
+  out << fmt::format("{:<14} {:>9} {:>6} {:>6} {:>11} {:>13} {:>13} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n",
+                     "model", "#vert", "Hnbr", "Hvol", "Q avg|std", "dist1", "dist2", "tet input", "FF", "CC", "PGP",
+                     "pointset", "refine", "tet2hex", "total");
+  out << fmt::format("{:<14} {:>9} {:>6.2f} {:>6.2f} {:>11} {:>13} {:>13} {:>9.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} "
+                     "{:>8.2f} {:>8.2f} {:>8.2f}\n",
+                     model.substr(0, 14), p.vertices, p.hnbr, p.hvol, fmt::format("{:.2f}|{:.2f}", p.sj_avg, p.sj_std),
+                     fmt::format("{:.3f}|{:.3f}", p.dist1[0], p.dist1[1]),
+                     fmt::format("{:.3f}|{:.3f}", p.dist2[0], p.dist2[1]), p.tet_input, p.frame_field,
+                     p.curl_correction, p.pgp, p.pointset, p.refine, p.tet2hex, p.total);
+  out << fmt::format("wrote {}: {} hexahedra, {} prisms, {} pyramids, {} tetrahedra; scaled Jacobian min {:.3f}; "
+                     "check ok; peak memory {:.1f} MiB; {} threads\n",
+                     a.out, cells(CellType::Hex), cells(CellType::Prism), cells(CellType::Pyramid),
+                     cells(CellType::Tet), s.sj_min, static_cast<double>(r.peak_memory_bytes) / (1 << 20),
+                     oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism));
+  out << "(dist: Hausdorff M->dT|dT->M before (dist1) and after (dist2) the refinement, % of the bounding-box "
+         "diagonal; times in seconds)\n";
+}
 
 int mesh(const MeshArgs& a, Streams io) {
   const std::filesystem::path out(a.out);
@@ -51,23 +89,10 @@ int mesh(const MeshArgs& a, Streams io) {
   const graph::PipelineResult r = graph::run_pipeline(a.in, o);
   if (!a.report.empty()) {
     io::AtomicFile file(a.report, a.force);
-    file.write(pipeline_json(r).dump(2) + "\n");
+    file.write(pipeline_json(r, options_json(a)).dump(2) + "\n");
     file.commit();
   }
-  if (!a.quiet) {
-    const auto& s = r.recombined.stats;
-    auto cells = [&](CellType t) { return s.cells[static_cast<std::size_t>(t)]; };
-    io.out << fmt::format("wrote {}: {} vertices, {} hexes, {} prisms, {} pyramids, {} tets\n", out.string(),
-                          r.recombined.mesh.points.size(), cells(CellType::Hex), cells(CellType::Prism),
-                          cells(CellType::Pyramid), cells(CellType::Tet));
-    io.out << fmt::format("hexes: {:.1f}% by number, {:.1f}% by volume; scaled Jacobian {:.3f} +- {:.3f} (min {:.3f})\n",
-                          100 * s.hnbr, 100 * s.hvol, s.sj_mean, s.sj_stddev, s.sj_min);
-    io.out << fmt::format("boundary: Hausdorff {:.3g} | {:.3g} -> {:.3g} | {:.3g} of the diagonal ({} points added); "
-                          "total {:.2f} s\n",
-                          r.remesh.before.dist1_rel, r.remesh.before.dist2_rel, r.remesh.after.dist1_rel,
-                          r.remesh.after.dist2_rel, r.remesh.refinement_points + r.remesh.repair_points,
-                          r.total_seconds);
-  }
+  if (!a.quiet) print_summary(io.out, a, r);
   return 0;
 }
 }  // namespace

@@ -31,5 +31,6 @@ Action add_frames_command(CLI::App& app, CommonOptions& common, Streams io);
 Action add_points_command(CLI::App& app, CommonOptions& common, Streams io);
 Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io);
 Action add_recombine_command(CLI::App& app, CommonOptions& common, Streams io);
+Action add_check_command(CLI::App& app, CommonOptions& common, Streams io);
 
 }  // namespace hexflow::apps

@@ -81,37 +81,106 @@ nlohmann::json recombine_json(const kernels::RecombineStats& s, const std::vecto
           {"hex_template_use", use}};
 }
 
-nlohmann::json pipeline_json(const graph::PipelineResult& r) {
-  nlohmann::json j = point_set_json(r.pointset);
+nlohmann::json check_json(const kernels::MeshCheckResult& c) {
+  nlohmann::json v = nlohmann::json::object();
+  for (std::size_t k = 0; k < kernels::kNumViolations; ++k)
+    if (c.violations[k].count)
+      v[kernels::violation_name(static_cast<kernels::Violation>(k))] = {{"count", c.violations[k].count},
+                                                                         {"first", c.violations[k].first}};
+  return {{"ok", c.ok()},
+          {"volume", c.volume},
+          {"interior_faces", c.interior_faces},
+          {"quad_triangle_pairs", c.quad_triangle_pairs},
+          {"boundary_triangles", c.boundary_triangles},
+          {"boundary_quads", c.boundary_quads},
+          {"unreferenced_vertices", c.unreferenced_vertices},
+          {"violations", v}};
+}
+
+nlohmann::json check_json(const graph::CheckRun& run) {
+  nlohmann::json j = check_json(run.result);
+  const auto& c = run.result.cells;
+  j["cells"] = {{"hexahedra", c[static_cast<std::size_t>(CellType::Hex)]},
+                {"prisms", c[static_cast<std::size_t>(CellType::Prism)]},
+                {"pyramids", c[static_cast<std::size_t>(CellType::Pyramid)]},
+                {"tetrahedra", c[static_cast<std::size_t>(CellType::Tet)]}};
+  j["vertices"] = run.result.vertices;
+  j["reference_volume"] = run.reference_volume ? nlohmann::json(*run.reference_volume) : nlohmann::json(nullptr);
+  j["seconds"] = run.seconds;
+  return j;
+}
+
+PaperRow paper_row(const graph::PipelineResult& r) {
+  using graph::Stage;
+  auto sec = [&](Stage s) { return r.seconds[static_cast<std::size_t>(s)]; };
+  const auto& st = r.recombined.stats;
+  PaperRow row;
+  row.vertices = r.recombined.mesh.points.size() - r.check.unreferenced_vertices;
+  row.hnbr = 100 * st.hnbr;
+  row.hvol = 100 * st.hvol;
+  row.sj_avg = st.sj_mean;
+  row.sj_std = st.sj_stddev;
+  // The paper's distances are in percent of the bounding-box diagonal (e.g. fusee 0.387 | 0.252).
+  row.dist1 = {100 * r.remesh.before.dist1_rel, 100 * r.remesh.before.dist2_rel};
+  row.dist2 = {100 * r.remesh.after.dist1_rel, 100 * r.remesh.after.dist2_rel};
+  row.tet_input = sec(Stage::TetInput);
+  row.frame_field = sec(Stage::FrameField);
+  row.curl_correction = sec(Stage::CurlCorrection);
+  row.pgp = sec(Stage::Pgp);
+  row.pointset = sec(Stage::PointSet);
+  row.refine = sec(Stage::Refinement);
+  // The paper's "tet2hex" is T' and the recombination; writing and checking the file are not in it.
+  row.tet2hex = sec(Stage::TPrime) + sec(Stage::Matching) + sec(Stage::Selection) + sec(Stage::Assembly);
+  row.total = r.total_seconds;
+  return row;
+}
+
+nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::json& options) {
+  nlohmann::json j;
+  const PaperRow row = paper_row(r);
+  const auto& st = r.recombined.stats;
+  auto cells = [&](CellType t) { return st.cells[static_cast<std::size_t>(t)]; };
   j["input"] = {{"vertices", r.input.mesh.points.size()},
                 {"tets", r.input.mesh.tets.size()},
+                {"avg_edge", r.input_avg_edge},
                 {"from_surface", r.input.from_surface},
                 {"boundary_triangles", r.boundary_triangles}};
-  j["target_size"] = r.target_size;
-  j["frame_field"] = frame_field_json(r.field);
-  j["refinement"] = remesh_json(r.remesh);
-  j["tprime"] = tprime_json(r.tprime);
-  j["recombination"] = recombine_json(r.recombined.stats, r.hex_template_names);
-  j["recombination"]["candidates"] = r.candidates;
-  j["output"] = {{"vertices", r.recombined.mesh.points.size()}, {"cells", r.recombined.mesh.num_cells()}};
+  j["output"] = {{"vertices", row.vertices},
+                 {"hexahedra", cells(CellType::Hex)},
+                 {"prisms", cells(CellType::Prism)},
+                 {"pyramids", cells(CellType::Pyramid)},
+                 {"tetrahedra", cells(CellType::Tet)},
+                 {"hnbr", row.hnbr},
+                 {"hvol", row.hvol},
+                 {"sj_avg", st.sj_mean},
+                 {"sj_std", st.sj_stddev},
+                 {"sj_min", st.sj_min}};
+  j["hausdorff"] = {{"dist1", {row.dist1[0], row.dist1[1]}},
+                    {"dist2", {row.dist2[0], row.dist2[1]}},
+                    {"unit", "percent of the bounding-box diagonal"},
+                    {"bbox_diagonal", r.remesh.bbox_diagonal}};
+  j["singular_tets"] = {{"ff", r.pointset.ff_singular_tets}, {"pgp", r.pointset.pgp_singular_tets}};
+  j["timings_s"] = {{"tet_input", row.tet_input},     {"frame_field", row.frame_field},
+                    {"curl_correction", row.curl_correction}, {"pgp", row.pgp},
+                    {"pointset", row.pointset},       {"refine", row.refine},
+                    {"tet2hex", row.tet2hex},         {"total", row.total}};
   nlohmann::json t;
   for (int s = 0; s < graph::kNumStages; ++s)
     t[graph::stage_name(static_cast<graph::Stage>(s))] = r.seconds[static_cast<std::size_t>(s)];
-  t["total"] = r.total_seconds;
-  j["timings_s"] = t;
-  auto sec = [&](graph::Stage s) { return r.seconds[static_cast<std::size_t>(s)]; };
-  using graph::Stage;
-  // The paper's Table I columns; its "tet2hex" is T' + matching + selection + output.
-  j["paper_timings_s"] = {{"t_tet_input", sec(Stage::TetInput)},
-                          {"t_frame_field", sec(Stage::FrameField)},
-                          {"t_curl_correction", sec(Stage::CurlCorrection)},
-                          {"t_pgp", sec(Stage::Pgp)},
-                          {"t_pointset", sec(Stage::PointSet)},
-                          {"t_refine", sec(Stage::Refinement)},
-                          {"t_tet2hex", sec(Stage::TPrime) + sec(Stage::Matching) + sec(Stage::Selection) +
-                                            sec(Stage::Output)},
-                          {"t_total", r.total_seconds}};
+  j["stage_timings_s"] = t;
+  j["peak_memory_bytes"] = r.peak_memory_bytes;
   j["threads"] = oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism);
+  j["options"] = options;
+  // The details of every stage.
+  j["target_size"] = r.target_size;
+  j["frame_field"] = frame_field_json(r.field);
+  j["point_set"] = point_set_json(r.pointset);
+  j["refinement"] = remesh_json(r.remesh);
+  j["tprime"] = tprime_json(r.tprime);
+  j["tprime"]["volume"] = r.tprime_volume;
+  j["recombination"] = recombine_json(st, r.hex_template_names);
+  j["recombination"]["candidates"] = r.candidates;
+  j["check"] = check_json(r.check);
   return j;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "hexflow/graph/check_stage.h"
 #include "hexflow/graph/pipeline.h"
 #include "hexflow/graph/pointset_stage.h"
 
@@ -12,7 +13,22 @@ nlohmann::json frame_field_json(const kernels::FrameFieldResult& f);
 nlohmann::json remesh_json(const kernels::RemeshResult& r);
 nlohmann::json tprime_json(const kernels::TPrimeResult& t);
 nlohmann::json recombine_json(const kernels::RecombineStats& s, const std::vector<std::string>& template_names);
-/// The whole pipeline: every section, the timings per stage and in the paper's columns.
-nlohmann::json pipeline_json(const graph::PipelineResult& r);
+nlohmann::json check_json(const kernels::MeshCheckResult& c);
+nlohmann::json check_json(const graph::CheckRun& run);
+
+/// One row in the columns of the paper's Table I.
+struct PaperRow {
+  std::size_t vertices = 0;  ///< of the output mesh (referenced by a cell)
+  double hnbr = 0, hvol = 0;  ///< percent
+  double sj_avg = 0, sj_std = 0;
+  std::array<double, 2> dist1{}, dist2{};  ///< [M -> dT, dT -> M], percent of the bbox diagonal
+  double tet_input = 0, frame_field = 0, curl_correction = 0, pgp = 0, pointset = 0, refine = 0, tet2hex = 0,
+         total = 0;
+};
+PaperRow paper_row(const graph::PipelineResult& r);
+
+/// The whole pipeline: the keys of issue 8 (input, output, hausdorff, singular_tets, timings_s
+/// in the paper's columns, peak_memory_bytes, threads, options), then every stage's details.
+nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::json& options);
 
 }  // namespace hexflow::apps

@@ -16,7 +16,7 @@
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "hexflow/engine/tet_adjacency.h"
-#include "peak_memory.h"
+#include "hexflow/engine/resources.h"
 
 namespace {
 using namespace hexflow;
@@ -78,6 +78,6 @@ int main(int argc, char** argv) {
   fmt::print("read {:.2f} s, adjacency {:.2f} s, boundary {:.2f} s\n", t_read, t_adj, t_bnd);
   fmt::print("tets + adjacency: {:.1f} bytes/tet\n",
              double(m.tets.size() * sizeof(Tet) + adj.opposite.size() * sizeof(FacetId)) / double(m.tets.size()));
-  fmt::print("peak RSS: {:.2f} GiB\n", double(bench::peak_rss_bytes()) / double(1 << 30));
+  fmt::print("peak RSS: {:.2f} GiB\n", double(peak_rss_bytes()) / double(1 << 30));
   return c.closed() && c.manifold() ? 0 : 1;
 }

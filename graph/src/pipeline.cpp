@@ -6,9 +6,12 @@
 #include <chrono>
 #include <tuple>
 
+#include <unistd.h>
+
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/engine/resources.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/graph/frames_stage.h"
@@ -20,7 +23,7 @@ namespace hexflow::graph {
 const char* stage_name(Stage s) {
   static constexpr std::array<const char*, kNumStages> names = {
       "tet_input", "boundary", "frame_field", "curl_correction", "pgp",   "pointset",
-      "refinement", "tprime",  "matching",    "selection",       "output"};
+      "refinement", "tprime",  "matching",    "selection",       "assembly", "output", "check"};
   return names[static_cast<std::size_t>(s)];
 }
 
@@ -41,6 +44,8 @@ struct TPrimeMsg {};
 struct CandidatesMsg {};
 struct SelectionMsg {};
 struct MeshMsg {};
+struct WrittenMsg {};
+struct CheckedMsg {};
 
 struct Run {
   const PipelineOptions& opt;
@@ -75,6 +80,30 @@ struct Run {
   std::filesystem::path dump(const char* name) const { return opt.dump_dir / name; }
   bool dumping() const { return !opt.dump_dir.empty(); }
 };
+
+// Renames the written file to the output if the check passed; otherwise keeps it in the dump
+// folder (or removes it) and fails loudly.
+void publish_checked_output(const std::filesystem::path& unchecked, const std::filesystem::path& input,
+                            const PipelineOptions& options, const kernels::MeshCheckResult& check) {
+  std::error_code ec;
+  if (check.ok()) {
+    if (!options.force && std::filesystem::exists(options.output)) {
+      std::filesystem::remove(unchecked, ec);
+      throw OutputError(options.output.string() + ": exists (appeared during the run); use --force to overwrite");
+    }
+    std::filesystem::rename(unchecked, options.output, ec);
+    if (ec) throw OutputError(options.output.string() + ": cannot write (" + ec.message() + ")");
+    return;
+  }
+  std::string kept = "not written";
+  if (!options.dump_dir.empty()) {
+    const auto dest = options.dump_dir / ("unchecked_output" + options.output.extension().string());
+    std::filesystem::rename(unchecked, dest, ec);
+    if (!ec) kept = "kept as " + dest.string();
+  }
+  if (ec || options.dump_dir.empty()) std::filesystem::remove(unchecked, ec);
+  throw GeometryError(input.string() + ": check: the output mesh fails its check (" + kept + "): " + check.summary());
+}
 
 }  // namespace
 
@@ -183,14 +212,37 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     });
     return SelectionMsg{};
   });
-  flow::function_node<SelectionMsg, MeshMsg> output(g, serial, [&](SelectionMsg) {
-    run.timed(Stage::Output, [&] {
+  flow::function_node<SelectionMsg, MeshMsg> assembly(g, serial, [&](SelectionMsg) {
+    run.timed(Stage::Assembly, [&] {
       out.recombined = kernels::assemble_hexdom(out.tprime.mesh, run.candidates, run.selected);
       for (const auto& t : kernels::templates(CellType::Hex)) out.hex_template_names.push_back(t.name);
-      if (!options.output.empty()) io::write_volume(options.output, out.recombined.mesh, io::WriteOptions{options.force});
     });
     return MeshMsg{};
   });
+  // The file goes to a temporary name beside the target while the check runs; it becomes the
+  // output only once the check passed (below, after the graph).
+  const std::filesystem::path unchecked =
+      options.output.empty() ? std::filesystem::path()
+                             : options.output.parent_path() / ("." + options.output.stem().string() + ".unchecked-" +
+                                                              std::to_string(::getpid()) +
+                                                              options.output.extension().string());
+  flow::function_node<MeshMsg, WrittenMsg> output(g, serial, [&](MeshMsg) {
+    run.timed(Stage::Output, [&] {
+      if (!unchecked.empty()) io::write_volume(unchecked, out.recombined.mesh, io::WriteOptions{true});
+    });
+    return WrittenMsg{};
+  });
+  flow::function_node<MeshMsg, CheckedMsg> check(g, serial, [&](MeshMsg) {
+    run.timed(Stage::Check, [&] {
+      out.tprime_volume = total_volume(out.tprime.mesh);
+      kernels::MeshCheckParams cp;
+      cp.reference_volume = out.tprime_volume;
+      cp.volume_tolerance = options.check_volume_tolerance;
+      out.check = kernels::check_hexdom(out.recombined.mesh, cp);
+    });
+    return CheckedMsg{};
+  });
+  flow::join_node<std::tuple<WrittenMsg, CheckedMsg>, flow::queueing> finished(g);
 
   flow::make_edge(tet_input, boundary);
   flow::make_edge(tet_input, frames);
@@ -203,18 +255,31 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
   flow::make_edge(refinement, tprime);
   flow::make_edge(tprime, matching);
   flow::make_edge(matching, selection);
-  flow::make_edge(selection, output);
+  flow::make_edge(selection, assembly);
+  flow::make_edge(assembly, output);
+  flow::make_edge(assembly, check);
+  flow::make_edge(output, flow::input_port<0>(finished));
+  flow::make_edge(check, flow::input_port<1>(finished));
 
   tet_input.try_put(flow::continue_msg{});
   try {
     g.wait_for_all();  // rethrows the first exception of a node
   } catch (const GeometryError& e) {
+    std::error_code ignored;
+    if (!unchecked.empty()) std::filesystem::remove(unchecked, ignored);
     // Geometry errors of the later stages come from the kernels, which know no file: name it.
     const std::string what = e.what();
     const int s = run.failed_stage.load();
     if (what.starts_with(input.string()) || s < 0) throw;
     throw GeometryError(input.string() + ": " + stage_name(static_cast<Stage>(s)) + ": " + what);
+  } catch (...) {
+    std::error_code ignored;
+    if (!unchecked.empty()) std::filesystem::remove(unchecked, ignored);
+    throw;
   }
+  if (!unchecked.empty()) publish_checked_output(unchecked, input, options, out.check);
+  out.input_avg_edge = average_edge_length(out.input.mesh);
+  out.peak_memory_bytes = peak_rss_bytes();
   out.total_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   return out;
 }

@@ -38,6 +38,41 @@ void expect_all_hexes(const HexDomMesh& m, std::size_t hexes, double volume) {
   EXPECT_NEAR(c.total_volume, volume, 1e-9 * volume);
 }
 
+// Verdict's hex scaled Jacobian (the 8 corners and the centre), written out again for the recount.
+double scaled_jacobian(const std::vector<Vec3>& p, const Hex& h) {
+  static constexpr int nb[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7}, {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
+  auto det = [](Vec3 a, Vec3 b, Vec3 c) {
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    if (la == 0 || lb == 0 || lc == 0) return 0.0;
+    return (a / la).dot((b / lb).cross(c / lc));
+  };
+  double sj = 1e300;
+  for (int k = 0; k < 8; ++k)
+    sj = std::min(sj, det(p[h[nb[k][0]]] - p[h[k]], p[h[nb[k][1]]] - p[h[k]], p[h[nb[k][2]]] - p[h[k]]));
+  auto P = [&](int i) { return p[h[i]]; };
+  const Vec3 x1 = (P(1) - P(0)) + (P(2) - P(3)) + (P(5) - P(4)) + (P(6) - P(7));
+  const Vec3 x2 = (P(3) - P(0)) + (P(2) - P(1)) + (P(7) - P(4)) + (P(6) - P(5));
+  const Vec3 x3 = (P(4) - P(0)) + (P(5) - P(1)) + (P(6) - P(2)) + (P(7) - P(3));
+  return std::min(sj, det(x1, x2, x3));
+}
+
+struct Recount {
+  double sj_avg = 0, sj_min = 1, hvol = 0, volume = 0;
+};
+Recount recount(const HexDomMesh& m) {
+  Recount r;
+  double hex_volume = 0;
+  for (const Hex& h : m.hexes) {
+    const double sj = scaled_jacobian(m.points, h);
+    r.sj_avg += sj / static_cast<double>(m.hexes.size());
+    r.sj_min = std::min(r.sj_min, sj);
+    hex_volume += cell_volume(CellType::Hex, m.points, h);
+  }
+  r.volume = census_cell_volumes(m).total_volume;
+  r.hvol = 100 * hex_volume / r.volume;
+  return r;
+}
+
 TEST_F(MeshCli, BoxBecomesItsHexLattice) {
   // 2 x 1 x 1 box, hexes of 0.25: 8 x 4 x 4 of them on the 9 x 5 x 5 = 225 lattice points.
   const CliRun r = hexflow_cli({"mesh", model("box", 0.5), "-o", path("box.mesh"), "--size", "0.25", "--report",
@@ -47,23 +82,44 @@ TEST_F(MeshCli, BoxBecomesItsHexLattice) {
   expect_all_hexes(m, 8u * 4u * 4u, 2.0);
   EXPECT_EQ(m.points.size(), 9u * 5u * 5u);
   const auto j = nlohmann::json::parse(test::read_file(path("box.json")));
-  EXPECT_EQ(j["recombination"]["hexes"].get<std::size_t>(), 128u);
-  EXPECT_DOUBLE_EQ(j["recombination"]["hnbr"].get<double>(), 1.0);
-  EXPECT_EQ(j["points"]["count"].get<std::size_t>(), 225u);
+  // The report's keys of issue 8, with the exact values of a lattice.
+  EXPECT_EQ(j["output"]["hexahedra"].get<std::size_t>(), 128u);
+  for (const char* k : {"prisms", "pyramids", "tetrahedra"}) EXPECT_EQ(j["output"][k].get<std::size_t>(), 0u) << k;
+  EXPECT_EQ(j["output"]["vertices"].get<std::size_t>(), 225u);
+  EXPECT_DOUBLE_EQ(j["output"]["hnbr"].get<double>(), 100.0);
+  EXPECT_NEAR(j["output"]["hvol"].get<double>(), 100.0, 1e-9);
+  for (const char* k : {"sj_avg", "sj_min"}) EXPECT_NEAR(j["output"][k].get<double>(), 1.0, 1e-6) << k;
+  EXPECT_NEAR(j["output"]["sj_std"].get<double>(), 0.0, 1e-6);
+  EXPECT_GT(j["input"]["tets"].get<std::size_t>(), 0u);
+  EXPECT_TRUE(j["input"]["from_surface"].get<bool>());
+  EXPECT_GT(j["input"]["avg_edge"].get<double>(), 0.0);
+  for (const char* d : {"dist1", "dist2"}) {
+    ASSERT_EQ(j["hausdorff"][d].size(), 2u) << d;
+    EXPECT_GE(j["hausdorff"][d][0].get<double>(), 0.0) << d;
+  }
+  EXPECT_LT(j["hausdorff"]["dist2"][1].get<double>(), 1e-7);
+  EXPECT_EQ(j["singular_tets"]["ff"].get<std::size_t>(), 0u);
+  EXPECT_EQ(j["singular_tets"]["pgp"].get<std::size_t>(), 0u);
+  for (const char* k : {"tet_input", "frame_field", "curl_correction", "pgp", "pointset", "refine", "tet2hex", "total"})
+    EXPECT_GE(j["timings_s"][k].get<double>(), 0.0) << k;
+  EXPECT_GE(j["timings_s"]["total"].get<double>(), j["timings_s"]["tet2hex"].get<double>());
+  EXPECT_GT(j["peak_memory_bytes"].get<std::size_t>(), std::size_t{1} << 20);
+  EXPECT_GE(j["threads"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(j["options"]["gamma"].get<double>(), 0.35);
+  EXPECT_DOUBLE_EQ(j["options"]["epsilon"].get<double>(), 0.2);
+  EXPECT_TRUE(j["options"]["curl_correction"].get<bool>());
+  EXPECT_TRUE(j["check"]["ok"].get<bool>());
+  EXPECT_EQ(j["check"]["boundary_quads"].get<std::size_t>(), 2u * (8 * 4 + 8 * 4 + 4 * 4));
+  EXPECT_EQ(j["point_set"]["points"]["count"].get<std::size_t>(), 225u);
   EXPECT_EQ(j["tprime"]["steiner_points"].get<std::size_t>(), 0u);
   EXPECT_EQ(j["refinement"]["refinement_points"].get<std::size_t>(), 0u);
-  EXPECT_LT(j["refinement"]["hausdorff_after"]["dist2_rel"].get<double>(), 1e-9);
-  for (const char* k : {"tet_input", "boundary", "frame_field", "curl_correction", "pgp", "pointset", "refinement",
-                        "tprime", "matching", "selection", "output", "total"})
-    EXPECT_GE(j["timings_s"][k].get<double>(), 0.0) << k;
-  for (const char* k : {"t_tet_input", "t_frame_field", "t_curl_correction", "t_pgp", "t_pointset", "t_refine",
-                        "t_tet2hex", "t_total"})
-    EXPECT_TRUE(j["paper_timings_s"].contains(k)) << k;
   for (const char* f : {"frames.vtu", "points.xyz", "border.obj", "tprime.mesh"})
     EXPECT_TRUE(std::filesystem::exists(dir / "stages" / f)) << f;
-  // One progress line per stage (not a terminal), then the summary.
-  EXPECT_NE(r.out.find("[11/11] output"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("128 hexes"), std::string::npos) << r.out;
+  // One progress line per stage (not a terminal), then the Table I row.
+  EXPECT_NE(r.out.find("[13/13] check"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Hnbr"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("128 hexahedra"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("peak memory"), std::string::npos) << r.out;
 }
 
 TEST_F(MeshCli, LBlockIsAllHexesWithItsConcaveEdge) {
@@ -71,6 +127,11 @@ TEST_F(MeshCli, LBlockIsAllHexesWithItsConcaveEdge) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
   expect_all_hexes(io::read_vtu(path("l.vtu")).mesh, 3u * 64u, 3.0);
+  // The lattice passes the check against the input, volume to 1e-6 (the lattice is exact to the
+  // frame field's tolerance, not to rounding).
+  const CliRun check = hexflow_cli({"check", path("l.vtu"), "--ref", path("lblock.off"), "--volume-tolerance", "1e-6"});
+  EXPECT_EQ(check.code, 0) << check.out << check.err;
+  EXPECT_NE(check.out.find("0 quads against two triangles"), std::string::npos) << check.out;
 }
 
 TEST_F(MeshCli, SameBytesAtOneAndTwoThreads) {
@@ -84,16 +145,40 @@ TEST_F(MeshCli, SameBytesAtOneAndTwoThreads) {
   auto j1 = nlohmann::json::parse(test::read_file(path("c1.json")));
   auto j2 = nlohmann::json::parse(test::read_file(path("c2.json")));
   for (auto* j : {&j1, &j2}) {
-    j->erase("timings_s");
-    j->erase("paper_timings_s");
-    j->erase("threads");
+    for (const char* k : {"timings_s", "stage_timings_s", "threads", "peak_memory_bytes"}) j->erase(k);
+    (*j)["options"].erase("output");
   }
   EXPECT_EQ(j1, j2);
-  // A curved part: mostly hexes, every cell positive, the volume of T' kept.
+  // The written mesh passes `hexflow check` against the input surface (volume within the
+  // default 5%: here 1.7%, the border at h = 0.25 cutting the input's facets by up to 0.5% of the
+  // diagonal).
+  const CliRun check = hexflow_cli({"check", path("c1.msh"), "--ref", in});
+  EXPECT_EQ(check.code, 0) << check.out << check.err;
+  // Quality floors, set from measurement: this coarse cylinder (h = 0.25, 8 hexes across, 624
+  // cells) gave Hnbr 56.8, Hvol 87.2, SJ avg 0.979, min 0.762 on 2026-12-14 (at 41 k input tets,
+  // h = 0.1: 80.7 / 97.1 / 0.981 / 0.64). The margins (about 10% of the measured shortfall from
+  // 100%) absorb other compilers' rounding, which moves a few cells between templates; a drop
+  // below them is a regression of the method, not noise.
+  const auto& o = j1["output"];
+  EXPECT_GT(o["hnbr"].get<double>(), 50.0);
+  EXPECT_GT(o["hvol"].get<double>(), 82.0);
+  EXPECT_GT(o["sj_avg"].get<double>(), 0.96);
+  EXPECT_GT(o["sj_min"].get<double>(), 0.5);
+  // The report against an independent recount from the written file.
   const HexDomMesh m = io::read_gmsh(path("c1.msh")).mesh;
-  EXPECT_GT(m.hexes.size(), 0u);
-  EXPECT_GT(j1["recombination"]["hvol"].get<double>(), 0.8);
-  EXPECT_EQ(census_cell_volumes(m).nonpositive, 0u);
+  EXPECT_EQ(o["hexahedra"].get<std::size_t>(), m.hexes.size());
+  EXPECT_EQ(o["prisms"].get<std::size_t>(), m.prisms.size());
+  EXPECT_EQ(o["pyramids"].get<std::size_t>(), m.pyramids.size());
+  EXPECT_EQ(o["tetrahedra"].get<std::size_t>(), m.tets.size());
+  EXPECT_EQ(o["vertices"].get<std::size_t>(), m.points.size() - count_unreferenced_vertices(m));
+  EXPECT_NEAR(o["hnbr"].get<double>(), 100.0 * static_cast<double>(m.hexes.size()) / static_cast<double>(m.num_cells()), 1e-9);
+  const Recount rc = recount(m);
+  EXPECT_NEAR(o["sj_avg"].get<double>(), rc.sj_avg, 1e-6);
+  EXPECT_NEAR(o["sj_min"].get<double>(), rc.sj_min, 1e-6);
+  // The report's Hvol counts a hex by its tets, the recount by its faces fanned from their
+  // centroids: the two differ by the warp of the quads only.
+  EXPECT_NEAR(o["hvol"].get<double>(), rc.hvol, 0.5);
+  EXPECT_NEAR(j1["check"]["volume"].get<double>(), rc.volume, 1e-9 * rc.volume);
 }
 
 TEST_F(MeshCli, ErrorsAreOneLine) {

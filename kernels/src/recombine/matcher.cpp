@@ -164,25 +164,35 @@ struct Matcher {
       if (detail::quad_bend(P[w[0]], P[w[1]], P[w[2]], P[w[3]], tdiag) > max_dev) return false;
       c.diagonals[q] = static_cast<std::uint8_t>(1u << tdiag);
       int final_diag = tdiag;
-      if (params.merge_slivers) {
+      // What lies outside the two halves of the face (kInvalid: the border of the mesh).
+      std::array<TetId, 2> outside{};
+      for (int h = 0; h < 2; ++h) {
+        const QuadHalf& half = tp.quads[tq][static_cast<std::size_t>(h)];
+        index_t apex = kInvalid;
+        outside[static_cast<std::size_t>(h)] =
+            across(node[half.node], local_index(mesh.tets[node[half.node]], phi[half.opposite]), &apex);
+      }
+      const TetId s = outside[0];
+      if (params.merge_slivers && s != kInvalid && s == outside[1]) {
         // MergeSlivers: one tet outside H glued on both halves, spanning exactly the 4 corners.
-        std::array<TetId, 2> outside{};
-        for (int h = 0; h < 2; ++h) {
-          const QuadHalf& half = tp.quads[tq][static_cast<std::size_t>(h)];
-          index_t apex = kInvalid;
-          outside[static_cast<std::size_t>(h)] = across(node[half.node], local_index(mesh.tets[node[half.node]], phi[half.opposite]), &apex);
-        }
-        const TetId s = outside[0];
-        if (s != kInvalid && s == outside[1]) {
-          const Tet& st = mesh.tets[s];
-          const bool spans = std::all_of(st.begin(), st.end(), [&](index_t x) { return std::find(w.begin(), w.end(), x) != w.end(); });
-          if (spans) {
-            c.slivers[q] = s;
-            c.diagonals[q] = 3;
-            final_diag = 1 - tdiag;  // once merged, the face shows the sliver's other diagonal
+        const Tet& st = mesh.tets[s];
+        if (std::all_of(st.begin(), st.end(), [&](index_t x) { return std::find(w.begin(), w.end(), x) != w.end(); })) {
+          c.slivers[q] = s;
+          c.diagonals[q] = 3;
+          final_diag = 1 - tdiag;  // once merged, the face shows the sliver's other diagonal
+          for (int lf = 0, k = 0; lf < 4; ++lf) {  // the sliver's two far facets
+            index_t apex = kInvalid;
+            const TetId far = across(s, lf, &apex);
+            if (far != kInvalid && std::find(node.begin(), node.begin() + static_cast<std::ptrdiff_t>(n), far) !=
+                                       node.begin() + static_cast<std::ptrdiff_t>(n))
+              continue;
+            if (k < 2) outside[static_cast<std::size_t>(k++)] = far;
           }
         }
       }
+      // A face half on the border and half inside would leave the border with a triangle that is
+      // no cell's face: the boundary of the result would not be closed.
+      if ((outside[0] == kInvalid) != (outside[1] == kInvalid)) return false;
       c.error += detail::quad_error(P[w[0]], P[w[1]], P[w[2]], P[w[3]], final_diag);
     }
     if (tp.type == CellType::Hex && !(hex_scaled_jacobian(P, c.corners) > params.min_scaled_jacobian)) return false;

@@ -10,6 +10,7 @@
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/graph/pointset_stage.h"
 #include "hexflow/graph/tet_input.h"
+#include "hexflow/kernels/check/mesh_check.h"
 #include "hexflow/kernels/frames/frame_field.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/remesh/constrained_delaunay.h"
@@ -28,9 +29,11 @@ enum class Stage : int {
   TPrime,          ///< constrained Delaunay T'
   Matching,
   Selection,
-  Output,          ///< assembly of the hex-dominant mesh and the file
+  Assembly,        ///< the hex-dominant mesh from the selection, its statistics
+  Output,          ///< the file (to a temporary name; renamed once the check passed)
+  Check,           ///< kernels/check on the mesh, beside the writing
 };
-inline constexpr int kNumStages = 11;
+inline constexpr int kNumStages = 13;
 /// Stable names (report keys, progress lines).
 const char* stage_name(Stage s);
 
@@ -44,6 +47,9 @@ struct PipelineOptions {
   std::filesystem::path output;    ///< written by the Output node (by extension); empty: none
   std::filesystem::path dump_dir;  ///< every intermediate when not empty
   bool force = false;              ///< overwrite existing output / dump files
+  /// The output's volume against T' (relative). The boundary quads of the recombined cells are
+  /// not planar: their centroid fans differ from T's two triangles by O(h * warp), see pipeline.cpp.
+  double check_volume_tolerance = 1e-2;
   /// Called when a stage begins (seconds < 0) and ends (its wall time); from the node's thread,
   /// possibly concurrently for Boundary and the stages beside it.
   std::function<void(Stage, double seconds)> on_stage;
@@ -58,13 +64,19 @@ struct PipelineResult {
   kernels::TPrimeResult tprime;
   std::size_t candidates = 0, selected = 0;
   kernels::RecombineResult recombined;
+  kernels::MeshCheckResult check;    ///< of the output mesh (against T's volume)
+  double tprime_volume = 0;
+  double input_avg_edge = 0;
+  std::size_t peak_memory_bytes = 0; ///< the process's peak resident set at the end (getrusage)
   std::vector<std::string> hex_template_names;
   double target_size = 0;  ///< mean frame size
   std::array<double, kNumStages> seconds{};  ///< wall time per Stage
   double total_seconds = 0;                  ///< of the whole graph
 };
 
-/// Runs the graph on `input`. Throws the first stage's error (InputError, GeometryError, ...).
+/// Runs the graph on `input`. Throws the first stage's error (InputError, GeometryError, ...);
+/// GeometryError naming the violations if the output fails its check (the file is then not
+/// written; with a dump folder it is kept there as unchecked_output.<ext>).
 PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOptions& options);
 
 }  // namespace hexflow::graph

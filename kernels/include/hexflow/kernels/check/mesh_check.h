@@ -1,0 +1,60 @@
+/// Validation of a hex-dominant mesh (`hexflow check`, and `hexflow mesh` on its own output):
+/// every cell positive, the cells conforming (a quad face against two triangles being the one
+/// tolerated non-conformity), none of the configurations forbidden by the compatibility rules
+/// (algorithms.md 9.2), a closed boundary, and the total volume against a reference.
+#pragma once
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "hexflow/engine/hexdom_mesh.h"
+
+namespace hexflow::kernels {
+
+enum class Violation : std::uint8_t {
+  BadCell,           ///< a vertex id out of range or repeated within a cell
+  NonPositiveCell,   ///< the cell's volume (faces fanned around their centroids) is <= 0
+  InvertedCorner,    ///< a corner tet (corner + its edge neighbours) is not positive (exact)
+  OverusedFace,      ///< a face shared by more than two cells: non-manifold
+  FaceMismatch,      ///< a face shared by two cells from the same side, or a crossed quad
+  UnmatchedQuadHalf, ///< a triangle claimed as half of two different quads
+  EdgeOnDiagonal,    ///< an edge of a non-tet cell is a diagonal of another cell's quad (rule 2;
+                     ///< a quad against two triangles has only their shared edge as diagonal)
+  CrossedQuads,      ///< quads of two cells share 3 vertices, or 2 opposite in one (rules 3, 4)
+  OpenBoundary,      ///< a boundary edge not used exactly once in each direction
+  VolumeMismatch,    ///< total volume differs from the reference by more than the tolerance
+};
+inline constexpr std::size_t kNumViolations = 10;
+const char* violation_name(Violation v);
+
+struct MeshCheckParams {
+  std::optional<double> reference_volume;  ///< compare the total volume with it when set
+  double volume_tolerance = 0.05;          ///< relative
+};
+
+/// A violation kind: how many, and the first one in a fixed order (thread-count independent).
+struct ViolationSummary {
+  std::size_t count = 0;
+  std::string first;  ///< "hexahedron 17: ..." (cells numbered per type, from 0, file order)
+};
+
+struct MeshCheckResult {
+  std::array<std::size_t, 4> cells{};  ///< indexed by CellType
+  std::size_t vertices = 0, unreferenced_vertices = 0;
+  double volume = 0;                   ///< sum of the cell volumes
+  std::size_t interior_faces = 0;      ///< matched pairs (conforming)
+  std::size_t quad_triangle_pairs = 0; ///< tolerated: a quad against two triangles
+  std::size_t boundary_triangles = 0, boundary_quads = 0;
+  std::array<ViolationSummary, kNumViolations> violations{};
+
+  bool ok() const;
+  std::size_t violation_count() const;
+  /// "N violations: <kind> x <count> (first: ...); ..." or "ok".
+  std::string summary() const;
+};
+
+/// Checks `mesh` (vertex orders of cell_tables.h). Deterministic; parallel over cells and faces.
+MeshCheckResult check_hexdom(const HexDomMesh& mesh, const MeshCheckParams& params = {});
+
+}  // namespace hexflow::kernels
