@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "validators.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/graph/check_stage.h"
 #include "reports.h"
@@ -64,7 +65,7 @@ Action add_check_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_option("--volume-tolerance", a->volume_tolerance,
                   "Relative volume difference allowed against --ref (default 0.05: the output's boundary "
                   "approximates the input's within epsilon x the size, which moves the volume at coarse sizes)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(number_in(0.0, 1.0));
   cmd->add_option("--report", a->report, "Write the counts and violations as JSON");
   cmd->add_flag("--force", a->force, "Overwrite the report if it exists");
   add_threads_option(*cmd, common);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "validators.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
@@ -70,7 +71,7 @@ Action add_frames_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_option("INPUT", a->in, "Tet mesh or closed surface")->required();
   cmd->add_option("-o,--output", a->out, "Output .vtu")->required();
   cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--size-field", a->size_field,
                   "Per-vertex size: 'linear:x|y|z:H0:H1' or a file with one size per vertex (overrides --size)");
   cmd->add_option("--report", a->report, "Write counts, energies, iterations and times as JSON");

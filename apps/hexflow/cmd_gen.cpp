@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "validators.h"
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/datasets/model_tets.h"
 #include "hexflow/engine/errors.h"
@@ -65,12 +66,12 @@ Action add_gen_command(CLI::App& app, CommonOptions& common, Streams io) {
   auto a = std::make_shared<GenArgs>();
   cmd->add_option("MODEL", a->model, "Catalog model name");
   cmd->add_option("-o,--output", a->out, "Output: surface (.obj .off .stl) or tet mesh (.mesh .node .msh .vtu)");
-  cmd->add_option("--size", a->size, "Target edge length (default: the model's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--size", a->size, "Target edge length (default: the model's)")->check(positive_number());
   cmd->add_option("--tets", a->tets, "Target tet count (volume outputs; the result is within 20%)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{400'000'000}));
   cmd->add_option("--quality", a->quality, "TetGen radius-edge ratio bound (0: no quality refinement)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(number_in(0.0, 100.0));
   cmd->add_flag("--list", a->list, "List the catalog");
   cmd->add_flag("--force", a->force, "Overwrite the output if it exists");
   add_threads_option(*cmd, common);

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "validators.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
@@ -104,14 +105,14 @@ Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_option("INPUT", a->in, "Tet mesh (.mesh .node .msh .vtu) or closed surface (.off .obj .stl)")->required();
   cmd->add_option("-o,--output", a->out, "Output hex-dominant mesh (.mesh .vtu .msh)")->required();
   cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--size-field", a->size_field,
                   "Per-vertex size: 'linear:x|y|z:H0:H1' or a file with one size per vertex (overrides --size)");
   cmd->add_option("--gamma", a->gamma, "Curl-correction clamp |c_ij| <= gamma |g_ij| (default 0.35)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(number_in(0.0, 1e6));
   cmd->add_flag("--no-curl-correction", a->no_curl, "Skip the curl correction");
   cmd->add_option("--epsilon", a->epsilon, "Boundary Hausdorff target, x the target size (default 0.2)")
-      ->check(CLI::Range(1e-3, 10.0));
+      ->check(number_in(1e-3, 10.0));
   cmd->add_flag("--no-prisms", a->no_prisms, "Do not recombine prisms");
   cmd->add_flag("--no-pyramids", a->no_pyramids, "Do not recombine pyramids");
   cmd->add_option("--report", a->report, "Write every stage's counts, distances and times as JSON");

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "validators.h"
 #include "reports.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
@@ -85,11 +86,11 @@ Action add_points_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_option("INPUT", a->in, "Tet mesh or closed surface")->required();
   cmd->add_option("-o,--output", a->out, "Output .xyz (x y z on_boundary regular) or .vtu (ParaView)")->required();
   cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--size-field", a->size_field,
                   "Per-vertex size: 'linear:x|y|z:H0:H1' or a file with one size per vertex (overrides --size)");
   cmd->add_option("--gamma", a->gamma, "Curl-correction clamp: |c_ij| <= gamma |g_ij| (default 0.35)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(number_in(0.0, 1e6));
   cmd->add_flag("--no-curl-correction", a->no_curl, "Skip the curl correction");
   cmd->add_option("--report", a->report, "Write counts, residuals and times as JSON");
   cmd->add_flag("--force", a->force, "Overwrite outputs that exist");

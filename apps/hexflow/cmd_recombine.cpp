@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "validators.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
@@ -95,7 +96,7 @@ Action add_recombine_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_flag("--no-pyramids", a->no_pyramids, "Do not recombine pyramids");
   cmd->add_option("--max-angle", a->max_angle,
                   "Largest deviation of a quad corner angle from 90 degrees, and largest fold of a quad (default 40)")
-      ->check(CLI::Range(1.0, 90.0));
+      ->check(number_in(1.0, 90.0));
   add_threads_option(*cmd, common);
   return [a, io]() { return recombine(*a, io); };
 }

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "validators.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
@@ -44,10 +45,10 @@ Action add_tetrahedralize_command(CLI::App& app, CommonOptions& common, Streams 
   cmd->add_option("SURFACE", a->in, "Closed surface (.obj .off .stl)")->required();
   cmd->add_option("-o,--output", a->out, "Output tet mesh (.mesh .msh .vtu .node)")->required();
   cmd->add_option("--size", a->size, "Target tet edge length (default: the surface's average edge length)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   cmd->add_option("--quality", a->quality, "TetGen radius-edge ratio bound (0: no quality refinement)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
+      ->check(number_in(0.0, 100.0));
   cmd->add_flag("--force", a->force, "Overwrite the output if it exists");
   add_threads_option(*cmd, common);
   return [a, io]() { return tetrahedralize(*a, io); };

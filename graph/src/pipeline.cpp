@@ -109,7 +109,7 @@ void publish_checked_output(const std::filesystem::path& unchecked, const std::f
 
 PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOptions& options) {
   PipelineResult out;
-  Run run{options, out, {}, {}, {}, {}, {}, {}, {}};
+  Run run{options, out, {}, {}, {}, {}, {}, {}};  // failed_stage keeps its -1
   if (run.dumping()) {
     std::error_code ec;
     std::filesystem::create_directories(options.dump_dir, ec);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -194,6 +195,29 @@ TEST_F(MeshCli, ErrorsAreOneLine) {
   std::filesystem::copy_file(box, path("taken.mesh"));
   one_line(hexflow_cli({"mesh", box, "-o", path("taken.mesh")}), 1, "taken.mesh");
   EXPECT_EQ(test::read_file(path("taken.mesh")), test::read_file(box));  // untouched
+  // Bad options: exit 2, one line naming the option (NaN is no number).
+  one_line(hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--size", "-1"}), 2, "--size");
+  one_line(hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--epsilon", "nan"}), 2, "--epsilon");
+  one_line(hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--gamma", "inf"}), 2, "--gamma");
+  one_line(hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--no-such-option"}), 2, "--no-such-option");
+  one_line(hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--size-field", "linear:q:1:2"}), 2, "linear:q:1:2");
+  one_line(hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--size-field", path("absent.txt")}), 1, "absent.txt");
+  // Bad files: exit 1, one line naming the file and the place.
+  auto write_text = [&](const std::string& name, const std::string& text) {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  };
+  const std::string head = "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n";
+  one_line(hexflow_cli({"mesh", write_text("cut.mesh", head + "0 0 1 0\nTetrahedra\n1\n1 2 3\n"), "-o", path("o.mesh")}),
+           1, "cut.mesh: line 10");
+  one_line(hexflow_cli({"mesh", write_text("nan.mesh", head + "nan 0 1 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n"), "-o",
+                        path("o.mesh")}),
+           1, "nan.mesh");
+  // A single tet is valid input but too small for any hex: the error names the stage.
+  one_line(hexflow_cli({"mesh", write_text("one.mesh", head + "0 0 1 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n"), "-o",
+                        path("o.mesh")}),
+           1, "one.mesh: refinement:");
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.mesh"));
   // An open surface: one line naming the problem, no output left behind.
   TriSurface open = datasets::make_model("box", 0.5).surface;
   open.tris.pop_back();

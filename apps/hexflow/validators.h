@@ -1,0 +1,40 @@
+/// detail: option checks for real numbers that also refuse NaN and infinity (CLI11's ranges let
+/// "nan" through, since every comparison with it is false) and print short messages.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+namespace hexflow::apps {
+
+inline bool parse_finite(const std::string& s, double& v) {
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+/// A finite number > 0.
+inline CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        double v = 0;
+        return parse_finite(s, v) && v > 0 ? std::string() : "must be a positive number, not '" + s + "'";
+      },
+      "POSITIVE");
+}
+
+/// A finite number in [lo, hi].
+inline CLI::Validator number_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        double v = 0;
+        if (parse_finite(s, v) && v >= lo && v <= hi) return {};
+        return "must be a number in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "], not '" +
+               s + "'";
+      },
+      "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+}  // namespace hexflow::apps
