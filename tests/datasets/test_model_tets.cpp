@@ -30,7 +30,8 @@ struct Target {
   const char* model;
   std::size_t tets;
 };
-// Else gtest prints the struct's bytes (the name pointer among them) into the ctest names.
+// Test names and GetParam() printouts by model and count: gtest's default shows the struct's
+// bytes, a pointer among them, so the ctest names changed from build to build.
 void PrintTo(const Target& t, std::ostream* os) { *os << t.model << "_" << t.tets; }
 
 class TetTarget : public ::testing::TestWithParam<Target> {};
@@ -47,10 +48,9 @@ TEST_P(TetTarget, CountIsWithinTwentyPercent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Few, TetTarget,
-                         ::testing::Values(Target{"lblock", 8000}, Target{"cylinder", 30000}, Target{"tube", 12000},
-                                           Target{"engine_block", 50000}),
-                         // Named by model and count (the default printer shows the struct's bytes, a pointer
-                         // among them, so the test names changed from build to build).
+                         // The engine block's target is the test below (20 k, its range's bottom; a 50 k case
+                         // here cost as much again).
+                         ::testing::Values(Target{"lblock", 8000}, Target{"cylinder", 30000}, Target{"tube", 12000}),
                          [](const ::testing::TestParamInfo<Target>& i) {
                            return std::string(i.param.model) + "_" + std::to_string(i.param.tets);
                          });
