@@ -56,6 +56,7 @@ struct Run {
   TetAdjacency tprime_adjacency;
   std::vector<kernels::Candidate> candidates;
   std::vector<std::uint8_t> selected;
+  std::unique_ptr<kernels::RemeshSupport> remesh_support;  // of dT, built beside FF and PGP
   std::atomic<int> failed_stage{-1};
 
   kernels::FrameInput frames() const { return {out.field.rotation, out.field.size}; }
@@ -109,7 +110,7 @@ void publish_checked_output(const std::filesystem::path& unchecked, const std::f
 
 PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOptions& options) {
   PipelineResult out;
-  Run run{options, out, {}, {}, {}, {}, {}, {}};  // failed_stage keeps its -1
+  Run run{options, out, {}, {}, {}, {}, {}, {}, {}};  // failed_stage keeps its -1
   if (run.dumping()) {
     std::error_code ec;
     std::filesystem::create_directories(options.dump_dir, ec);
@@ -132,6 +133,9 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     run.timed(Stage::Boundary, [&] {
       run.boundary = extract_boundary(out.input.mesh, run.adjacency);
       out.boundary_triangles = run.boundary.surface.tris.size();
+      // The refinement's closest-point tree and inside test of dT, while the frame field and
+      // PGP solve.
+      run.remesh_support = std::make_unique<kernels::RemeshSupport>(run.boundary.surface);
     });
     return BoundaryMsg{};
   });
@@ -182,7 +186,8 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
           kernels::RemeshParams rp;
           rp.h = out.target_size;
           rp.epsilon = options.epsilon;
-          out.remesh = kernels::remesh_boundary({run.boundary.surface, p.points, on}, rp);
+          out.remesh = kernels::remesh_boundary({run.boundary.surface, p.points, on, run.remesh_support.get()}, rp);
+          run.remesh_support.reset();
           if (run.dumping()) io::write_obj(run.dump("border.obj"), out.remesh.border, io::WriteOptions{options.force});
         });
         return BorderMsg{};

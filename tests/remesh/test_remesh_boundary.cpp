@@ -176,6 +176,11 @@ TEST(RemeshBoundary, DeterministicAtAnyThreadCount) {
     return remesh_boundary({c.surface, c.points, {}}, RemeshParams{.h = 0.25});
   };
   const RemeshResult a = run(1), b = run(2);
+  // The same with dT's support built beforehand (as the pipeline does, beside PGP).
+  const kernels::RemeshSupport support(c.surface);
+  const RemeshResult s = remesh_boundary({c.surface, c.points, {}, &support}, RemeshParams{.h = 0.25});
+  EXPECT_TRUE(s.border.tris == a.border.tris);
+  EXPECT_EQ(s.after.dist2, a.after.dist2);
   ASSERT_EQ(a.border.points.size(), b.border.points.size());
   ASSERT_EQ(a.border.tris.size(), b.border.tris.size());
   EXPECT_EQ(std::memcmp(a.border.points.data(), b.border.points.data(), a.border.points.size() * sizeof(Vec3)), 0);
@@ -205,6 +210,10 @@ TEST(RemeshBoundary, BadInputsGiveClearErrors) {
   open.tris.pop_back();
   const test::GridPoints g = test::box_grid(8, 4, 4, 0.25);
   EXPECT_THROW(remesh_boundary({open, g.points, g.on_boundary}), GeometryError);
+  EXPECT_THROW(kernels::RemeshSupport{open}, GeometryError);
+  const kernels::RemeshSupport of_box(box);
+  const TriSurface other = box;
+  EXPECT_THROW(remesh_boundary({other, g.points, g.on_boundary, &of_box}), GeometryError);  // not its surface
   // Coplanar boundary points only.
   const std::vector<Vec3> flat = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(2, 0, 0)};
   EXPECT_THROW(remesh_boundary({box, flat, {}}), GeometryError);

@@ -7,6 +7,7 @@
 #include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -99,35 +100,51 @@ std::vector<Vec3> repair_points(const RestrictedDelaunay& rdt, const std::vector
   return out;
 }
 
+void validate_boundary(const TriSurface& boundary) {
+  if (boundary.tris.empty()) throw GeometryError("the boundary surface has no triangles");
+  if (const std::size_t v = first_out_of_range(boundary.points); v < boundary.points.size())
+    throw GeometryError("boundary vertex " + std::to_string(v) + " has a coordinate that is not finite or beyond +-1e100");
+  const SurfaceCheck check = check_surface(boundary);
+  if (!check.is_closed_solid_boundary())
+    throw GeometryError("the boundary does not bound a solid: " + check.first_problem());
+  if (!(check.signed_volume > 0)) throw GeometryError("the boundary is oriented inwards (negative volume)");
+}
+
 void validate(const RemeshInput& in, const RemeshParams& p) {
-  if (in.boundary.tris.empty()) throw GeometryError("the boundary surface has no triangles");
   if (in.points.empty()) throw GeometryError("the point set is empty");
   if (!in.on_boundary.empty() && in.on_boundary.size() != in.points.size())
     throw GeometryError("on_boundary has " + std::to_string(in.on_boundary.size()) + " flags for " +
                         std::to_string(in.points.size()) + " points");
   if (const std::size_t v = first_out_of_range(in.points); v < in.points.size())
     throw GeometryError("point " + std::to_string(v) + " has a coordinate that is not finite or beyond +-1e100");
-  if (const std::size_t v = first_out_of_range(in.boundary.points); v < in.boundary.points.size())
-    throw GeometryError("boundary vertex " + std::to_string(v) + " has a coordinate that is not finite or beyond +-1e100");
-  const SurfaceCheck check = check_surface(in.boundary);
-  if (!check.is_closed_solid_boundary())
-    throw GeometryError("the boundary does not bound a solid: " + check.first_problem());
-  if (!(check.signed_volume > 0)) throw GeometryError("the boundary is oriented inwards (negative volume)");
+  if (in.support && &in.support->boundary() != &in.boundary)
+    throw GeometryError("the remesh support was built for another boundary");
   if (!(p.epsilon > 0) || !(p.batch_spacing > 0) || !(p.repair_spacing > 0) || p.max_rounds < 1 ||
       p.max_repair_rounds < 0)
     throw GeometryError("remesh parameters must be positive (epsilon, batch_spacing, repair_spacing, max_rounds)");
 }
 }  // namespace
 
+RemeshSupport::RemeshSupport(const TriSurface& boundary) : boundary_(&boundary) {
+  validate_boundary(boundary);
+  solid_ = std::make_unique<SolidClassifier>(boundary);
+}
+RemeshSupport::~RemeshSupport() = default;
+RemeshSupport::RemeshSupport(RemeshSupport&&) noexcept = default;
+RemeshSupport& RemeshSupport::operator=(RemeshSupport&&) noexcept = default;
+
 RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) {
   validate(in, params);
+  std::optional<RemeshSupport> own;
+  if (!in.support) own.emplace(in.boundary);
+  const RemeshSupport& support = in.support ? *in.support : *own;
   RemeshResult res;
   res.h = params.h > 0 ? params.h : average_edge_length(in.boundary);
   if (!(res.h > 0) || !std::isfinite(res.h)) throw GeometryError("cannot derive a positive h from the boundary");
   res.epsilon = params.epsilon * res.h;
   res.bbox_diagonal = bounding_box(in.boundary.points).diagonal();
   res.num_input_points = in.points.size();
-  const SolidClassifier solid(in.boundary);
+  const SolidClassifier& solid = support.solid();
 
   // Seeds: the boundary points of P (given, or tagged by distance), in point order.
   res.on_boundary.assign(in.points.size(), 0);

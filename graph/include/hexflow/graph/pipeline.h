@@ -20,7 +20,7 @@ namespace hexflow::graph {
 
 enum class Stage : int {
   TetInput,        ///< read (and tetrahedralize) the input, validate, adjacency
-  Boundary,        ///< extract and check dT (runs beside the frame field and PGP)
+  Boundary,        ///< extract and check dT, build its search tree (beside the frame field and PGP)
   FrameField,
   CurlCorrection,  ///< with the edge transport R_ij, g_ij
   Pgp,

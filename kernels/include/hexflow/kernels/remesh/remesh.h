@@ -4,6 +4,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -22,11 +23,36 @@ struct RemeshParams {
   int max_repair_rounds = 16;   ///< rounds that insert points to make the surface manifold
 };
 
+namespace detail {
+class SolidClassifier;
+}
+
+/// What the refinement needs of dT alone: the checked surface and its closest-point tree with
+/// pseudonormals (inside/outside). It does not depend on P, so the pipeline builds it beside the
+/// frame field and PGP.
+class RemeshSupport {
+ public:
+  /// Throws GeometryError if `boundary` is not closed, manifold and outward oriented. The
+  /// surface must outlive the support.
+  explicit RemeshSupport(const TriSurface& boundary);
+  ~RemeshSupport();
+  RemeshSupport(RemeshSupport&&) noexcept;
+  RemeshSupport& operator=(RemeshSupport&&) noexcept;
+
+  const TriSurface& boundary() const { return *boundary_; }
+  const detail::SolidClassifier& solid() const { return *solid_; }
+
+ private:
+  const TriSurface* boundary_;
+  std::unique_ptr<detail::SolidClassifier> solid_;
+};
+
 struct RemeshInput {
   const TriSurface& boundary;               ///< dT: closed, manifold, outward oriented
   std::span<const Vec3> points;             ///< P, in a deterministic order
   std::span<const std::uint8_t> on_boundary;  ///< 1 where the point lies on dT; empty: tag the
                                               ///< points within boundary_tolerance of dT
+  const RemeshSupport* support = nullptr;   ///< of `boundary`, built earlier; null: built here
 };
 
 /// Two-sided Hausdorff distance between dT and the remeshed border, measured on samples.
