@@ -180,8 +180,8 @@ Mat3 sh4_project(const SH9& t_in, const Mat3* seed, ProjectionStats* stats) {
     const Mat3 neg_h = -0.5 * (h + h.transpose());
     const Eigen::LLT<Mat3> llt(neg_h);
     const Vec3 gn = 0.15 * g;  // 3/20 * g
-    Mat3 next;
-    SH9 qn;
+    Mat3 next = r;  // both set below; initialized for GCC's -Wmaybe-uninitialized at -O3
+    SH9 qn = q;
     double sn = -2;
     if (llt.info() == Eigen::Success) {
       next = rotation_exp(llt.solve(g)) * r;
