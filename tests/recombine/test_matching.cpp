@@ -10,6 +10,7 @@
 #include "grid_generator.h"
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/tet_adjacency.h"
+#include "hexflow/kernels/check/mesh_check.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
 
@@ -149,6 +150,30 @@ TEST(RecombineGrid, PrismsAndPyramidsWithoutHexes) {
   EXPECT_EQ(census_cell_volumes(r.mesh).nonpositive, 0u);
   // Kuhn: 6 tets around the diagonal form 2 prisms per cube.
   EXPECT_EQ(r.mesh.prisms.size(), 2u * 27u);
+}
+
+// The smallest case of an inverted prism corner that `hexflow check` found in a recombined
+// bracket (recombine --max-angle 60): three positive tets whose prism is twisted about its axis,
+// so one corner tet (corner + its three edge neighbours) is negative. The cell volume agrees with
+// the tets' and the quads pass a 60 degree angle bound, so only a per-corner sign test drops it.
+TEST(RecombineValidity, TwistedPrismWithAnInvertedCornerIsNoCandidate) {
+  TetMesh mesh;
+  mesh.points = {{0.24716422398351673, 0.28045446811363284, 1.4008327592868202},
+                 {0.2802492758719658, 0.2868752661300773, 1.3663610048405461},
+                 {0.2878876894693376, 0.269302408896283, 1.378201989903646},
+                 {0.23813933640512375, 0.2627427557495453, 1.3411446120126178},
+                 {0.2879999965820067, 0.29825298375499154, 1.3505638294339666},
+                 {0.3000000039949602, 0.27000003860984084, 1.3500000017004343}};
+  mesh.tets = {{3, 5, 1, 2}, {3, 5, 4, 1}, {0, 3, 1, 2}};
+  for (TetId t = 0; t < mesh.num_tets(); ++t) ASSERT_GT(mesh.volume(t), 0);
+  kernels::RecombineParams p;
+  p.max_angle_deviation_deg = 60;
+  for (const Candidate& c : kernels::match_candidates(mesh, build_tet_adjacency(mesh), p))
+    EXPECT_NE(c.type, CellType::Prism);  // a pyramid of two of the tets is fine
+  const auto r = kernels::recombine(mesh, p);
+  EXPECT_EQ(r.mesh.prisms.size(), 0u);
+  const auto check = kernels::check_hexdom(r.mesh);
+  EXPECT_TRUE(check.ok()) << check.summary();
 }
 
 }  // namespace

@@ -38,6 +38,39 @@ constexpr std::uint8_t kMirrorHex[8] = {1, 0, 3, 2, 5, 4, 7, 6};
 constexpr std::uint8_t kMirrorPrism[8] = {0, 2, 1, 3, 5, 4, 6, 7};
 constexpr std::uint8_t kMirrorPyramid[8] = {0, 3, 2, 1, 4, 5, 6, 7};
 
+// Per corner of a cell (the pyramid's apex excepted: it has four edges), the corner and its three
+// edge neighbours in right-handed order in the ideal cell: the tets whose positive volume makes
+// the cell valid at that corner. Derived from the edge tables so they cannot disagree with them.
+struct CornerTets {
+  std::array<std::array<std::uint8_t, 4>, 8> t{};
+  int n = 0;
+};
+
+CornerTets derive_corner_tets(CellType type) {
+  CornerTets out;
+  const auto ideal = ideal_corners(type);
+  auto P = [&](int k) { return Vec3(ideal[k][0], ideal[k][1], ideal[k][2]); };
+  for (int c = 0; c < num_corners(type); ++c) {
+    std::array<std::uint8_t, 4> t{static_cast<std::uint8_t>(c), 0, 0, 0};
+    int nb = 0;
+    for (const auto& e : cell_info(type).edges) {
+      const int other = e[0] == c ? e[1] : e[1] == c ? e[0] : -1;
+      if (other >= 0 && nb < 3) t[static_cast<std::size_t>(1 + nb)] = static_cast<std::uint8_t>(other);
+      nb += other >= 0 ? 1 : 0;
+    }
+    if (nb != 3) continue;
+    if ((P(t[1]) - P(c)).dot((P(t[2]) - P(c)).cross(P(t[3]) - P(c))) < 0) std::swap(t[2], t[3]);
+    out.t[static_cast<std::size_t>(out.n++)] = t;
+  }
+  return out;
+}
+
+const CornerTets& corner_tets(CellType type) {
+  static const std::array<CornerTets, 4> tables = {CornerTets{}, derive_corner_tets(CellType::Hex),
+                                                   derive_corner_tets(CellType::Prism), derive_corner_tets(CellType::Pyramid)};
+  return tables[static_cast<std::size_t>(type)];
+}
+
 int local_index(const Tet& t, index_t v) {
   for (int k = 0; k < 4; ++k)
     if (t[static_cast<std::size_t>(k)] == v) return k;
@@ -128,6 +161,14 @@ struct Matcher {
     const double vol_cell = cell_volume(tp.type, P, std::span<const index_t>(c.corners.data(), static_cast<std::size_t>(nc)));
     const double scale = std::abs(vol_tets) + std::abs(vol_cell);
     if (!(vol_tets > 0) || std::abs(vol_tets - vol_cell) > 0.05 * scale) return false;
+    // Every corner must be positive (exactly), as the mesh check demands. The decomposition's
+    // tets do not cover all corner tets: a prism twisted about its axis keeps its 3 tets and its
+    // volume positive with a corner inverted, and loose angle bounds (--max-angle 60) let it in.
+    const CornerTets& ct = corner_tets(tp.type);
+    for (int k = 0; k < ct.n; ++k) {
+      const auto& t = ct.t[static_cast<std::size_t>(k)];
+      if (orient3d(P[c.corners[t[0]]], P[c.corners[t[1]]], P[c.corners[t[2]]], P[c.corners[t[3]]]) <= 0) return false;
+    }
     c.type = tp.type;
     c.template_id = tid;
     c.num_tets = static_cast<std::uint8_t>(n);
