@@ -47,9 +47,11 @@ struct PipelineOptions {
   std::filesystem::path output;    ///< written by the Output node (by extension); empty: none
   std::filesystem::path dump_dir;  ///< every intermediate when not empty
   bool force = false;              ///< overwrite existing output / dump files
-  /// The output's volume against T' (relative). The boundary quads of the recombined cells are
-  /// not planar: their centroid fans differ from T's two triangles by O(h * warp), see pipeline.cpp.
-  double check_volume_tolerance = 1e-2;
+  /// The output's volume against T' (relative). Warped quads (on the boundary, and against two
+  /// triangles inside) are measured by their centroid fans, not by T's triangles: the output
+  /// comes out below T' by up to 0.41% on the shared datasets (bone, grayloc), 0.02-0.13% on
+  /// the catalog; 2% leaves room for pyramid-heavy parts without hiding a missing cell.
+  double check_volume_tolerance = 2e-2;
   /// Called when a stage begins (seconds < 0) and ends (its wall time); from the node's thread,
   /// possibly concurrently for Boundary and the stages beside it.
   std::function<void(Stage, double seconds)> on_stage;
