@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build (Release), and mesh the embedded default model
-# (the catalog's L-shaped block) end to end: the model is generated as a closed surface,
-# tetrahedralized (the paper's "tet input"), then `hexflow mesh` runs the whole method (frame
+# (the catalog's engine block) end to end: the model is generated as a TetGen mesh of about
+# 20 k tets (the paper's "tet input"), then `hexflow mesh` runs the whole method (frame
 # field, curl correction, PGP, point set, boundary remeshing, T', recombination) and writes the
 # hex-dominant mesh, a JSON report of every stage and the intermediates, prints the paper's
 # Table I row and checks the result against the input.
@@ -12,9 +12,9 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 out="$root/build/default"
 mkdir -p "$out"
 hexflow="$root/build/bin/hexflow"
-"$hexflow" gen lblock -o "$out/model.off" --force
-"$hexflow" tetrahedralize "$out/model.off" -o "$out/model.mesh" --force
+# The default model: the catalog's engine block (bores, crank tunnel, crankcase) at 20 k tets.
+"$hexflow" gen engine_block -o "$out/model.mesh" --tets 20000 --force
 "$hexflow" info "$out/model.mesh"
 "$hexflow" mesh "$out/model.mesh" -o "$out/hexdom.mesh" --report "$out/report.json" --dump "$out/stages" --force
-"$hexflow" check "$out/hexdom.mesh" --ref "$out/model.off"
+"$hexflow" check "$out/hexdom.mesh" --ref "$out/model.mesh"
 echo "results in $out: hexdom.mesh (open it in Gmsh or convert it to .vtu with 'hexflow convert'), report.json, stages/"
