@@ -52,7 +52,8 @@ std::size_t count_unreferenced_vertices(const HexDomMesh& mesh) {
   std::vector<std::uint8_t> used(mesh.points.size(), 0);
   for (CellType type : kAllCellTypes)
     for (std::size_t i = 0; i < mesh.num_cells(type); ++i)
-      for (index_t v : mesh.cell(type, i)) used[v] = 1;
+      for (index_t v : mesh.cell(type, i))
+        if (v < used.size()) used[v] = 1;  // out-of-range ids are the caller's to report
   return static_cast<std::size_t>(std::count(used.begin(), used.end(), std::uint8_t{0}));
 }
 

@@ -33,7 +33,7 @@ HexDomMesh to_hexdom(const TetMesh& mesh);
 /// The tets of a HexDomMesh as a TetMesh; throws GeometryError if it holds other cells.
 TetMesh to_tet_mesh(const HexDomMesh& mesh);
 
-/// Vertices referenced by no cell of any type.
+/// Vertices referenced by no cell of any type (ids out of range are ignored).
 std::size_t count_unreferenced_vertices(const HexDomMesh& mesh);
 
 /// Mean length of the unique edges of all cells.
