@@ -8,6 +8,7 @@ add_library(hexflow_engine
   src/tet_mesh.cpp
   src/tet_adjacency.cpp
   src/surface_mesh.cpp
+  src/surface_flips.cpp
   src/cell_tables.cpp
   src/hexdom_mesh.cpp
   src/mesh_edges.cpp

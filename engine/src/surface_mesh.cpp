@@ -45,6 +45,11 @@ BoundarySurface extract_boundary(const TetMesh& mesh, const TetAdjacency& adjace
   return out;
 }
 
+bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double cross = (b - a).cross(c - a).norm();
+  return cross <= 8 * std::numeric_limits<double>::epsilon() * (b - a).norm() * (c - a).norm();
+}
+
 namespace {
 
 // A directed half-edge of triangle `tri`, keyed by its undirected edge.
@@ -70,9 +75,7 @@ std::vector<HalfEdge> sorted_half_edges(const TriSurface& s) {
 
 bool is_degenerate(const TriSurface& s, const Tri& t) {
   if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
-  const Vec3 &a = s.points[t[0]], &b = s.points[t[1]], &c = s.points[t[2]];
-  const double cross = (b - a).cross(c - a).norm();
-  return cross <= 8 * std::numeric_limits<double>::epsilon() * (b - a).norm() * (c - a).norm();
+  return is_degenerate_triangle(s.points[t[0]], s.points[t[1]], s.points[t[2]]);
 }
 
 // Number of vertices whose incident triangles do not form a single edge-connected fan.

@@ -16,7 +16,9 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/engine/self_intersection.h"
+#include "hexflow/engine/surface_flips.h"
 #include "../tetgen/tetgen_adapter.h"
+#include "refinement_distances.h"
 #include "restricted_delaunay.h"
 #include "solid_classifier.h"
 #include "spacing_grid.h"
@@ -190,7 +192,16 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     throw GeometryError("the boundary points are coplanar: they cannot span the boundary of a solid");
 
   res.border.points.assign(in.points.begin(), in.points.end());
+  // Every seed, for the refinement's test "is a seed already on this sample?" (closer than
+  // half the sample spacing). A far sample so close to a seed is far only because that seed
+  // has no restricted facet (typically the sample itself, inserted in an earlier round, whose
+  // Voronoi cell meets dT without crossing a Voronoi edge): a second seed on top of it cannot
+  // help, and inserting it round after round stacked coincident seeds into zero-area
+  // triangles. The next samples, epsilon away, split that cell instead.
+  detail::SpacingGrid seed_grid(0.5 * res.epsilon);
+  for (const Vec3& x : seeds) seed_grid.insert(x);
   auto add_seed = [&](const Vec3& x) {
+    seed_grid.insert(x);
     seed_id.push_back(checked_index(res.border.points.size(), "remesh points"));
     seeds.push_back(x);
     res.border.points.push_back(x);
@@ -202,20 +213,24 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   const double batch = params.batch_spacing * res.h;
   int refine_rounds = 0, repair_rounds = 0;
   RestrictedDelaunay rdt;
-  double dist2 = 0;
+  detail::SampleToBorder to_border(samples);
+  detail::BorderToSurface to_surface;
+  detail::CentreLabels labels;
+  bool converged = false;
   for (;;) {
-    rdt = detail::restricted_delaunay(seeds, solid, kJitter * res.h);
+    rdt = detail::restricted_delaunay(seeds, solid, kJitter * res.h, &labels);
     ++res.rounds;
     progress_tick();
-    const TriangleBvh tree(seeds, rdt.tris);
-    const std::vector<double> d = distances(samples, tree);
-    dist2 = max_of(d);
-    if (res.rounds == 1) {
-      res.initial_triangles = rdt.tris.size();
-      res.before = relative(border_to_surface(seeds, rdt.tris, solid, res.epsilon), dist2, res.bbox_diagonal);
-    }
     // A non-manifold spot is repaired before anything else: the surface must be valid.
     const std::vector<detail::ManifoldDefect> defects = detail::find_manifold_defects(rdt.tris, seeds.size());
+    if (res.rounds == 1 || defects.empty()) {
+      to_border.update(rdt.tris, TriangleBvh(seeds, rdt.tris), res.epsilon);
+      to_surface.update(seeds, rdt.tris, solid.tree(), res.epsilon);
+    }
+    if (res.rounds == 1) {
+      res.initial_triangles = rdt.tris.size();
+      res.before = relative(border_to_surface(seeds, rdt.tris, solid, res.epsilon), to_border.max(), res.bbox_diagonal);
+    }
     if (!defects.empty()) {
       if (repair_rounds == params.max_repair_rounds)
         throw GeometryError("the restricted Delaunay surface is still not manifold after " +
@@ -232,29 +247,43 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
       ++repair_rounds;
       continue;
     }
-    if (dist2 <= res.epsilon) {
-      res.converged = true;
+    if (to_border.max() <= res.epsilon && to_surface.max() <= res.epsilon) {
+      converged = true;
       break;
     }
     if (refine_rounds == params.max_rounds) break;
-    // Algorithm 1: the farthest samples first, at least epsilon' apart within a batch.
-    std::vector<index_t> far;
+    // Algorithm 1, both ways: the samples of dT farthest from the border, and the points of dT
+    // nearest to the border samples farthest from dT (where a border triangle cuts a curved
+    // or sharp part of dT short), farthest first, at least epsilon' apart within a batch.
+    struct Far {
+      double dist;
+      std::size_t order;
+      Vec3 point;
+    };
+    std::vector<Far> far;
+    const std::vector<double>& d = to_border.bound();
     for (std::size_t i = 0; i < d.size(); ++i)
-      if (d[i] > res.epsilon) far.push_back(static_cast<index_t>(i));
-    oneapi::tbb::parallel_sort(far.begin(), far.end(), [&](index_t a, index_t b) { return d[a] != d[b] ? d[a] > d[b] : a < b; });
+      if (d[i] > res.epsilon) far.push_back({d[i], i, samples[i]});
+    for (std::size_t i = 0; i < to_surface.far().size(); ++i)
+      far.push_back({to_surface.far()[i].dist, d.size() + i, to_surface.far()[i].foot});
+    oneapi::tbb::parallel_sort(far.begin(), far.end(), [](const Far& a, const Far& b) {
+      return a.dist != b.dist ? a.dist > b.dist : a.order < b.order;
+    });
     detail::SpacingGrid grid(batch);
     std::size_t added = 0;
-    for (index_t i : far) {
-      if (!grid.far_from_all(samples[i])) continue;
-      grid.insert(samples[i]);
-      add_seed(samples[i]);
+    for (const Far& f : far) {
+      if (!grid.far_from_all(f.point) || !seed_grid.far_from_all(f.point)) continue;
+      grid.insert(f.point);
+      add_seed(f.point);
       ++added;
     }
     res.refinement_points += added;
     ++refine_rounds;
+    if (added == 0) break;  // every far sample sits on a seed already: more rounds change nothing
   }
 
   // Final border over point ids, checked: never hand back a surface TetGen would refuse.
+  res.degenerate_flips = flip_degenerate_triangles(seeds, rdt.tris);
   res.border.tris.resize(rdt.tris.size());
   std::vector<std::uint8_t> used(seeds.size(), 0);
   for (std::size_t t = 0; t < rdt.tris.size(); ++t)
@@ -264,7 +293,10 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     }
   res.unused_seeds = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
   res.triangles = res.border.tris.size();
-  res.after = relative(border_to_surface(seeds, rdt.tris, solid, res.epsilon), dist2, res.bbox_diagonal);
+  // Exact distances of the final border (the loop kept upper bounds below epsilon).
+  res.after = relative(border_to_surface(seeds, rdt.tris, solid, res.epsilon),
+                       max_of(distances(samples, TriangleBvh(seeds, rdt.tris))), res.bbox_diagonal);
+  res.converged = converged && res.after.dist1 <= res.epsilon && res.after.dist2 <= res.epsilon;
   const SurfaceCheck check = check_surface(res.border);
   if (!check.is_closed_solid_boundary())
     throw GeometryError("the remeshed boundary is not a valid solid boundary: " + check.first_problem());

@@ -42,7 +42,20 @@ Vec3 jitter_offset(std::uint64_t i, double amplitude) {
   return d;
 }
 
-RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const SolidClassifier& solid, double jitter) {
+CentreLabels::Key CentreLabels::of(const Tet& t) {
+  Key k{t};
+  std::sort(k.v.begin(), k.v.end());
+  return k;
+}
+
+std::size_t CentreLabels::KeyHash::operator()(const Key& k) const {
+  std::uint64_t h = 0;
+  for (index_t v : k.v) h = splitmix64(h ^ v);
+  return static_cast<std::size_t>(h);
+}
+
+RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const SolidClassifier& solid, double jitter,
+                                       CentreLabels* labels) {
   RestrictedDelaunay r;
   TetMesh del;
   del.points.resize(original.size());
@@ -63,9 +76,22 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
                                 if (!x.allFinite())
                                   x = 0.25 * (seeds[c[0]] + seeds[c[1]] + seeds[c[2]] + seeds[c[3]]);
                                 r.centres[t] = x;
+                                if (labels) {
+                                  // Concurrent finds on a map nobody writes meanwhile are safe.
+                                  const auto it = labels->labels.find(CentreLabels::of(c));
+                                  if (it != labels->labels.end()) {
+                                    r.inside[t] = it->second;
+                                    continue;
+                                  }
+                                }
                                 r.inside[t] = solid.inside(x) ? 1 : 0;
                               }
                             });
+  if (labels) {
+    labels->labels.clear();
+    labels->labels.reserve(nt);
+    for (std::size_t t = 0; t < nt; ++t) labels->labels.emplace(CentreLabels::of(del.tets[t]), r.inside[t]);
+  }
   const TetAdjacency adj = build_tet_adjacency(del);
   if (adj.num_nonmanifold_facets)
     throw InternalError("TetGen's Delaunay tetrahedralization has non-manifold facets", std::source_location::current());

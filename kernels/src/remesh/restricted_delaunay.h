@@ -1,6 +1,8 @@
 /// detail: Del(S)|dT by the dual test of every Delaunay facet (algorithms.md 6.3, route B).
 #pragma once
+#include <array>
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "hexflow/engine/geometry.h"
@@ -35,7 +37,25 @@ struct RestrictedDelaunay {
   std::vector<index_t> tri_outer;    ///< outside tet across it, kInvalid for a hull facet
 };
 
-RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& seeds, const SolidClassifier& solid, double jitter);
+/// Inside/outside labels of Voronoi vertices from the previous round, by Delaunay tet. Seeds
+/// are only appended and each keeps its jitter, so a tet found again has the same
+/// circumcentre and the same label: only the tets a round created are classified again.
+class CentreLabels {
+ public:
+  struct Key {
+    std::array<index_t, 4> v;  ///< sorted
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const;
+  };
+  static Key of(const Tet& t);
+  std::unordered_map<Key, std::uint8_t, KeyHash> labels;
+};
+
+/// `labels` (optional) is read for known tets and replaced by this round's.
+RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& seeds, const SolidClassifier& solid, double jitter,
+                                       CentreLabels* labels = nullptr);
 
 /// A spot where the restricted triangles are not a 2-manifold: an edge with more than two
 /// triangles, or a vertex whose triangles form more than one fan. `tris` are the restricted

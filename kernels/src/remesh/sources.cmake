@@ -3,6 +3,7 @@ set(HEXFLOW_REMESH_SOURCES
   src/remesh/solid_classifier.cpp
   src/remesh/surface_samples.cpp
   src/remesh/restricted_delaunay.cpp
+  src/remesh/refinement_distances.cpp
   src/remesh/remesh.cpp
   src/remesh/constrained_delaunay.cpp
 )

@@ -12,4 +12,12 @@ namespace hexflow::kernels::detail {
 /// vertex (vertices first, then triangles in order). Deterministic order.
 std::vector<Vec3> sample_triangles(std::span<const Vec3> points, std::span<const Tri> tris, double spacing);
 
+/// The same grids without the corners, each sample with the index of its triangle in `tris`
+/// (edge samples once per triangle): what the refinement caches per border triangle.
+struct OwnedSamples {
+  std::vector<Vec3> points;
+  std::vector<index_t> tri;
+};
+OwnedSamples sample_triangle_interiors(std::span<const Vec3> points, std::span<const Tri> tris, double spacing);
+
 }  // namespace hexflow::kernels::detail

@@ -53,6 +53,10 @@ struct SurfaceCheck {
 };
 SurfaceCheck check_surface(const TriSurface& surface);
 
+/// True if triangle abc has (numerically) zero area: |ab x ac| <= 8 eps |ab| |ac|, which also
+/// covers repeated positions. The criterion check_surface counts as "degenerate".
+bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c);
+
 /// Reverses every triangle (outward <-> inward).
 void flip_orientation(TriSurface& surface);
 

@@ -20,7 +20,7 @@ struct RemeshParams {
   double boundary_tolerance = 1e-3;  ///< auto-tagging distance when on_boundary is empty, x h
   double repair_spacing = 0.5;  ///< least distance between repair points added in one round, x h
   int max_rounds = 64;          ///< refinement rounds (each adds one batch)
-  int max_repair_rounds = 16;   ///< rounds that insert points to make the surface manifold
+  int max_repair_rounds = 128;  ///< rounds that insert points to make the surface manifold (thin parts need many)
 };
 
 namespace detail {
@@ -83,6 +83,7 @@ struct RemeshResult {
   std::size_t refinement_points = 0;  ///< dT samples added by Algorithm 1
   std::size_t repair_points = 0;      ///< points added to make the surface manifold
   std::size_t repaired_defects = 0;   ///< non-manifold edges/vertices met (summed over rounds)
+  std::size_t degenerate_flips = 0;   ///< edge flips that removed zero-area triangles (collinear seeds)
   std::size_t unused_seeds = 0;       ///< seeds that are no border vertex (restricted cell empty)
   std::size_t samples = 0;            ///< size of the fixed sample set of dT
   std::size_t rounds = 0;             ///< restricted Delaunay triangulations built

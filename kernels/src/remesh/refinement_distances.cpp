@@ -1,0 +1,101 @@
+#include "refinement_distances.h"
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "hexflow/engine/parallel.h"
+#include "surface_samples.h"
+
+namespace hexflow::kernels::detail {
+
+namespace {
+constexpr std::size_t kGrainQuery = 256;  // closest-point queries per task
+using Range = oneapi::tbb::blocked_range<std::size_t>;
+}  // namespace
+
+TriKey TriKey::of(const Tri& t) {
+  std::array<index_t, 3> s = t;
+  std::sort(s.begin(), s.end());
+  return {s[0], s[1], s[2]};
+}
+
+std::size_t TriKeyHash::operator()(const TriKey& k) const {
+  std::uint64_t h = (std::uint64_t{k.a} << 32 | k.b) * 0x9E3779B97F4A7C15ull;
+  h ^= (h >> 29) + std::uint64_t{k.c} * 0xBF58476D1CE4E5B9ull;
+  return static_cast<std::size_t>(h ^ (h >> 32));
+}
+
+void SampleToBorder::update(const std::vector<Tri>& tris, const TriangleBvh& tree, double epsilon) {
+  std::unordered_set<TriKey, TriKeyHash> alive;
+  if (!first_) {
+    alive.reserve(tris.size());
+    for (const Tri& t : tris) alive.insert(TriKey::of(t));
+  } else {
+    bound_.assign(samples_.size(), 0);
+    nearest_.assign(samples_.size(), TriKey{kInvalid, kInvalid, kInvalid});
+  }
+  const bool all = first_;
+  oneapi::tbb::parallel_for(Range(0, samples_.size(), kGrainQuery), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (!all && bound_[i] <= epsilon && alive.count(nearest_[i])) continue;
+      const ClosestPoint cp = tree.closest_point(samples_[i]);
+      bound_[i] = std::sqrt(cp.sq_dist);
+      nearest_[i] = cp.tri == kInvalid ? TriKey{kInvalid, kInvalid, kInvalid} : TriKey::of(tris[cp.tri]);
+    }
+  });
+  first_ = false;
+}
+
+double SampleToBorder::max() const {
+  return oneapi::tbb::parallel_reduce(
+      Range(0, bound_.size(), kGrainCheap), 0.0,
+      [&](const Range& r, double m) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) m = std::max(m, bound_[i]);
+        return m;
+      },
+      [](double a, double b) { return std::max(a, b); });
+}
+
+void BorderToSurface::update(const std::vector<Vec3>& seeds, const std::vector<Tri>& tris, const TriangleBvh& surface,
+                             double epsilon) {
+  std::vector<TriKey> keys(tris.size());
+  std::vector<Tri> fresh;
+  std::vector<std::size_t> fresh_of;  // index in tris
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    keys[t] = TriKey::of(tris[t]);
+    if (!entries_.count(keys[t])) {
+      fresh.push_back(tris[t]);
+      fresh_of.push_back(t);
+    }
+  }
+  const OwnedSamples s = sample_triangle_interiors(seeds, fresh, epsilon);
+  std::vector<ClosestPoint> cp(s.points.size());
+  oneapi::tbb::parallel_for(Range(0, s.points.size(), kGrainQuery), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) cp[i] = surface.closest_point(s.points[i]);
+  });
+  std::unordered_map<TriKey, Entry, TriKeyHash> next;
+  next.reserve(tris.size());
+  for (std::size_t f = 0; f < fresh.size(); ++f) next[keys[fresh_of[f]]];  // fresh triangles, even sample-less
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    Entry& e = next[keys[fresh_of[s.tri[i]]]];
+    const double d = std::sqrt(cp[i].sq_dist);
+    e.max = std::max(e.max, d);
+    if (d > epsilon) e.far.push_back({d, cp[i].point});
+  }
+  for (std::size_t t = 0; t < tris.size(); ++t)
+    if (auto it = entries_.find(keys[t]); it != entries_.end()) next.emplace(keys[t], std::move(it->second));
+  entries_ = std::move(next);
+  far_.clear();
+  max_ = 0;
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    const Entry& e = entries_.at(keys[t]);
+    max_ = std::max(max_, e.max);
+    far_.insert(far_.end(), e.far.begin(), e.far.end());
+  }
+}
+
+}  // namespace hexflow::kernels::detail
