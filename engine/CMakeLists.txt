@@ -3,6 +3,7 @@ add_library(hexflow_engine
   src/index.cpp
   src/errors.cpp
   src/progress.cpp
+  src/interrupt.cpp
   src/resources.cpp
   src/geometry.cpp
   src/tet_mesh.cpp

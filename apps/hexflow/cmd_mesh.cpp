@@ -1,4 +1,5 @@
 // hexflow mesh INPUT -o OUTPUT: the whole method (the flow graph of graph/pipeline.h).
+#include <cstdint>
 #include <fmt/format.h>
 #include <oneapi/tbb/global_control.h>
 #include <unistd.h>
@@ -20,6 +21,7 @@ namespace {
 struct MeshArgs {
   std::string in, out, report, size_field, dump;
   double size = 0, gamma = 0.35, epsilon = 0.2;
+  std::uint64_t max_memory = 0;
   bool no_curl = false, no_prisms = false, no_pyramids = false, quiet = false, force = false;
 };
 
@@ -33,7 +35,8 @@ nlohmann::json options_json(const MeshArgs& a) {
           {"epsilon", a.epsilon},
           {"prisms", !a.no_prisms},
           {"pyramids", !a.no_pyramids},
-          {"dump", a.dump}};
+          {"dump", a.dump},
+          {"max_memory", a.max_memory}};
 }
 
 // The paper's Table I columns (one header line, one row), then counts, check and memory.
@@ -79,6 +82,7 @@ int mesh(const MeshArgs& a, Streams io) {
   o.output = out;
   o.dump_dir = a.dump;
   o.force = a.force;
+  o.max_memory_bytes = static_cast<std::size_t>(a.max_memory);
   const bool terminal = &io.out == &std::cout && ::isatty(STDOUT_FILENO);
   Progress progress(io.out, terminal, a.quiet, graph::kNumStages);
   o.on_stage = [&](graph::Stage s, double sec) {
@@ -117,6 +121,10 @@ Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_flag("--no-pyramids", a->no_pyramids, "Do not recombine pyramids");
   cmd->add_option("--report", a->report, "Write every stage's counts, distances and times as JSON");
   cmd->add_option("--dump", a->dump, "Folder for the intermediates: frames.vtu, points.xyz, border.obj, tprime.mesh");
+  cmd->add_option("--max-memory", a->max_memory,
+                  "Stop early (exit 1, nothing written) if the run would need more memory than this: bytes, or "
+                  "with a suffix K, M, G, T (powers of 1024), e.g. 16G")
+      ->transform(CLI::AsSizeValue(false));
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
   cmd->add_flag("--force", a->force, "Overwrite outputs that exist");
   add_threads_option(*cmd, common);

@@ -2,5 +2,9 @@
 #include <iostream>
 
 #include "cli.h"
+#include "hexflow/engine/interrupt.h"
 
-int main(int argc, char** argv) { return hexflow::apps::run_cli(argc, argv, std::cout, std::cerr); }
+int main(int argc, char** argv) {
+  hexflow::install_interrupt_handlers();  // Ctrl-C leaves no temporary file behind
+  return hexflow::apps::run_cli(argc, argv, std::cout, std::cerr);
+}

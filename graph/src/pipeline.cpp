@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "hexflow/engine/errors.h"
+#include "hexflow/engine/interrupt.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/resources.h"
@@ -27,9 +28,16 @@ const char* stage_name(Stage s) {
   return names[static_cast<std::size_t>(s)];
 }
 
+std::size_t estimated_peak_bytes(std::size_t tets) {
+  constexpr std::size_t kBase = std::size_t{128} << 20, kPerTet = 1024;
+  return kBase + kPerTet * tets;
+}
+
 namespace {
 
 namespace flow = oneapi::tbb::flow;
+
+std::string mib(std::size_t bytes) { return std::to_string((bytes + (std::size_t{1} << 19)) >> 20) + " MiB"; }
 using clock = std::chrono::steady_clock;
 
 // Messages: each names the data a stage produced; the data itself lives in the Run, where
@@ -75,6 +83,15 @@ struct Run {
     }
     const double sec = std::chrono::duration<double>(clock::now() - t0).count();
     out.seconds[static_cast<std::size_t>(s)] = sec;
+    if (opt.max_memory_bytes > 0) {
+      const std::size_t rss = current_rss_bytes();
+      if (rss > opt.max_memory_bytes) {
+        int none = -1;
+        failed_stage.compare_exchange_strong(none, static_cast<int>(s));
+        throw ResourceError("after the " + std::string(stage_name(s)) + " stage the run uses " + mib(rss) +
+                            ", above --max-memory " + mib(opt.max_memory_bytes) + ": stopped");
+      }
+    }
     if (opt.on_stage) opt.on_stage(s, sec);
   }
 
@@ -125,6 +142,13 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
   flow::function_node<flow::continue_msg, InputMsg> tet_input(g, serial, [&](flow::continue_msg) {
     run.timed(Stage::TetInput, [&] {
       out.input = load_tet_input(input, options.input);
+      if (options.max_memory_bytes > 0) {
+        const std::size_t need = estimated_peak_bytes(out.input.mesh.tets.size());
+        if (need > options.max_memory_bytes)
+          throw ResourceError(input.string() + ": " + std::to_string(out.input.mesh.tets.size()) +
+                              " tets need about " + mib(need) + ", above --max-memory " +
+                              mib(options.max_memory_bytes) + ": stopped before the heavy stages");
+      }
       run.adjacency = build_tet_adjacency(out.input.mesh);
     });
     return InputMsg{};
@@ -231,6 +255,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
                              : options.output.parent_path() / ("." + options.output.stem().string() + ".unchecked-" +
                                                               std::to_string(::getpid()) +
                                                               options.output.extension().string());
+  const InterruptCleanup unchecked_on_interrupt = unchecked.empty() ? InterruptCleanup() : InterruptCleanup(unchecked);
   flow::function_node<MeshMsg, WrittenMsg> output(g, serial, [&](MeshMsg) {
     run.timed(Stage::Output, [&] {
       if (!unchecked.empty()) io::write_volume(unchecked, out.recombined.mesh, io::WriteOptions{true});
@@ -277,6 +302,11 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     const int s = run.failed_stage.load();
     if (what.starts_with(input.string()) || s < 0) throw;
     throw GeometryError(input.string() + ": " + stage_name(static_cast<Stage>(s)) + ": " + what);
+  } catch (const ResourceError& e) {
+    std::error_code ignored;
+    if (!unchecked.empty()) std::filesystem::remove(unchecked, ignored);
+    if (std::string_view(e.what()).starts_with(input.string())) throw;
+    throw ResourceError(input.string() + ": " + e.what());
   } catch (...) {
     std::error_code ignored;
     if (!unchecked.empty()) std::filesystem::remove(unchecked, ignored);

@@ -12,6 +12,7 @@
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "support/cli_run.h"
+#include "hexflow/graph/pipeline.h"
 #include "support/temp_dir.h"
 
 namespace hexflow {
@@ -226,6 +227,27 @@ TEST_F(MeshCli, ErrorsAreOneLine) {
   EXPECT_NE(r.code, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "open.mesh"));
+}
+
+// --max-memory: a limit below what the input needs stops the run before the heavy stages, one
+// line naming the file and the limit, nothing written; a generous one changes nothing.
+TEST_F(MeshCli, MaxMemoryStopsEarlyWithoutOutput) {
+  const std::string box = model("box", 0.5);
+  const CliRun low = hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--max-memory", "64M"});
+  EXPECT_EQ(low.code, 1) << low.err;
+  EXPECT_EQ(std::count(low.err.begin(), low.err.end(), '\n'), 1) << low.err;
+  EXPECT_NE(low.err.find(box), std::string::npos) << low.err;
+  EXPECT_NE(low.err.find("--max-memory 64 MiB"), std::string::npos) << low.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.mesh"));
+  const CliRun ok = hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--max-memory", "64G", "--quiet"});
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "o.mesh"));
+  const CliRun bad = hexflow_cli({"mesh", box, "-o", path("p.mesh"), "--max-memory", "lots"});
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--max-memory"), std::string::npos) << bad.err;
+  // The estimate grows with the input and stays well under the machine for 10 M tets.
+  EXPECT_LT(graph::estimated_peak_bytes(10'000'000), std::size_t{16} << 30);
+  EXPECT_GT(graph::estimated_peak_bytes(10'000'000), graph::estimated_peak_bytes(1'000'000));
 }
 
 }  // namespace

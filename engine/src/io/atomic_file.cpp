@@ -55,6 +55,7 @@ AtomicFile::AtomicFile(fs::path target, bool overwrite) : target_(std::move(targ
   temp_ = target_.parent_path() / name;
   file_ = std::fopen(temp_.c_str(), "wbx");  // "x": never reuse a file that is already there
   if (!file_) fail(target_, "cannot create file", errno);
+  cleanup_ = InterruptCleanup(temp_);
   // Large buffer: writers hand over ~1 MiB chunks, and fwrite then goes straight through.
   std::setvbuf(file_, nullptr, _IOFBF, std::size_t{1} << 20);
 }

@@ -269,13 +269,19 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     oneapi::tbb::parallel_sort(far.begin(), far.end(), [](const Far& a, const Far& b) {
       return a.dist != b.dist ? a.dist > b.dist : a.order < b.order;
     });
-    detail::SpacingGrid grid(batch);
+    // When every far sample lies on a seed (half the sample spacing), the seeds there have no
+    // restricted facet; a seed a tenth of that away splits their Voronoi cell (a short edge in
+    // a few spots, against a border that never gets within epsilon there).
     std::size_t added = 0;
-    for (const Far& f : far) {
-      if (!grid.far_from_all(f.point) || !seed_grid.far_from_all(f.point)) continue;
-      grid.insert(f.point);
-      add_seed(f.point);
-      ++added;
+    for (const double radius : {0.5 * res.epsilon, 0.05 * res.epsilon}) {
+      detail::SpacingGrid grid(batch);
+      for (const Far& f : far) {
+        if (!grid.far_from_all(f.point) || !seed_grid.far_from_all(f.point, radius)) continue;
+        grid.insert(f.point);
+        add_seed(f.point);
+        ++added;
+      }
+      if (added > 0) break;
     }
     res.refinement_points += added;
     ++refine_rounds;

@@ -15,7 +15,9 @@ class SpacingGrid {
   explicit SpacingGrid(double spacing) : spacing_(spacing), inv_(1.0 / spacing) {}
 
   /// True if no inserted point is within `spacing` of p (27 neighbouring cells).
-  bool far_from_all(const Vec3& p) const {
+  bool far_from_all(const Vec3& p) const { return far_from_all(p, spacing_); }
+  /// The same for a radius up to the spacing.
+  bool far_from_all(const Vec3& p, double radius) const {
     const Cell c = cell_of(p);
     for (std::int64_t dx = -1; dx <= 1; ++dx)
       for (std::int64_t dy = -1; dy <= 1; ++dy)
@@ -23,7 +25,7 @@ class SpacingGrid {
           auto it = cells_.find(key({c.x + dx, c.y + dy, c.z + dz}));
           if (it == cells_.end()) continue;
           for (const Vec3& q : it->second)
-            if ((q - p).squaredNorm() <= spacing_ * spacing_) return false;
+            if ((q - p).squaredNorm() <= radius * radius) return false;
         }
     return true;
   }

@@ -52,6 +52,12 @@ class OutputError : public Error {
   using Error::Error;
 };
 
+/// A run would exceed a resource limit the user set (--max-memory): stopped early, on purpose.
+class ResourceError : public Error {
+ public:
+  using Error::Error;
+};
+
 /// Bad options or arguments.
 class UsageError : public Error {
  public:

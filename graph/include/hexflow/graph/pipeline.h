@@ -52,6 +52,9 @@ struct PipelineOptions {
   /// comes out below T' by up to 0.41% on the shared datasets (bone, grayloc), 0.02-0.13% on
   /// the catalog; 2% leaves room for pyramid-heavy parts without hiding a missing cell.
   double check_volume_tolerance = 2e-2;
+  /// > 0: stop with ResourceError when the estimate for the input (after reading it) or the
+  /// process's resident memory after any stage exceeds this many bytes.
+  std::size_t max_memory_bytes = 0;
   /// Called when a stage begins (seconds < 0) and ends (its wall time); from the node's thread,
   /// possibly concurrently for Boundary and the stages beside it.
   std::function<void(Stage, double seconds)> on_stage;
@@ -75,6 +78,11 @@ struct PipelineResult {
   std::array<double, kNumStages> seconds{};  ///< wall time per Stage
   double total_seconds = 0;                  ///< of the whole graph
 };
+
+/// Peak memory of a run on `tets` input tets, an upper estimate from measured runs (base plus
+/// ~1 KB per input tet: 170-370 MiB peak at 0.1-0.5 M tets on the catalog and the shared
+/// datasets, see bench/RESULTS.md).
+std::size_t estimated_peak_bytes(std::size_t tets);
 
 /// Runs the graph on `input`. Throws the first stage's error (InputError, GeometryError, ...);
 /// GeometryError naming the violations if the output fails its check (the file is then not

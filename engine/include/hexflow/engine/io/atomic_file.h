@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string_view>
 
+#include "hexflow/engine/interrupt.h"
+
 namespace hexflow::io {
 
 class AtomicFile {
@@ -26,6 +28,7 @@ class AtomicFile {
   std::filesystem::path temp_;
   std::FILE* file_ = nullptr;
   bool committed_ = false;
+  InterruptCleanup cleanup_;  ///< the temporary goes on SIGINT too
 };
 
 /// Throws OutputError if path exists and !overwrite (checked before any heavy work starts).
