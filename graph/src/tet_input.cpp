@@ -4,6 +4,7 @@
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/engine/surface_mesh.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/tetgen/tetrahedralize.h"
 
@@ -39,6 +40,14 @@ std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
                      "overlapping tets: " + std::to_string(adj.num_nonmanifold_facets) +
                          " facets shared by three or more tetrahedra, or by two on the same side");
   }
+  // Every later stage walks dT as a 2-manifold (boundary frames, restricted Delaunay): parts
+  // touching along an edge or at a vertex are refused here, before any of them runs.
+  const SurfaceCheck boundary = check_surface(extract_boundary(mesh, adj).surface);
+  if (!boundary.manifold())
+    throw InputError(file, {},
+                     "the boundary is not a manifold surface (" + std::to_string(boundary.nonmanifold_edges) +
+                         " edges and " + std::to_string(boundary.nonmanifold_vertices) +
+                         " vertices where parts of the solid touch): separate or merge them");
   return flipped;
 }
 

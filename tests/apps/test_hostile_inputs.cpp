@@ -1,0 +1,154 @@
+// Issue 10's hostile geometry through `hexflow mesh`: each case either meshes (and the result is
+// what the clean input gives) or fails with one line naming the file, exit 1, nothing written.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "hexflow/datasets/catalog.h"
+#include "hexflow/engine/hexdom_mesh.h"
+#include "hexflow/engine/io/mesh_io.h"
+#include "support/cli_run.h"
+#include "support/temp_dir.h"
+
+namespace hexflow {
+namespace {
+
+class HostileInputs : public ::testing::Test {
+ protected:
+  test::TempDir dir;
+  std::string path(const std::string& name) const { return (dir / name).string(); }
+  std::string write_surface(const std::string& name, const TriSurface& s) const {
+    io::write_off(path(name), s, {});
+    return path(name);
+  }
+  std::string write_text(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  // One line on stderr naming `file`, exit 1, no output file.
+  void expect_refused(const std::string& file, const std::vector<std::string>& extra = {}) const {
+    std::vector<std::string> args = {"mesh", file, "-o", path("out.mesh")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CliRun r = test::run_hexflow(args);
+    EXPECT_EQ(r.code, 1) << file << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(path("out.mesh"))) << file;
+  }
+  HexDomMesh mesh_ok(const std::string& file, const std::string& size) const {
+    const test::CliRun r = test::run_hexflow({"mesh", file, "-o", path("ok.mesh"), "--size", size, "--quiet", "--force"});
+    EXPECT_EQ(r.code, 0) << file << ": " << r.err;
+    return r.code == 0 ? io::read_medit(path("ok.mesh")).mesh : HexDomMesh{};
+  }
+};
+
+TriSurface box_surface(const Vec3& scale, const Vec3& offset) {
+  TriSurface s = datasets::make_model("box", 0.5).surface;  // [0,2]x[0,1]x[0,1]
+  for (Vec3& p : s.points) p = (p.cwiseProduct(Vec3(0.5, 1, 1))).cwiseProduct(scale) + offset;
+  return s;
+}
+
+TriSurface join(const TriSurface& a, const TriSurface& b) {
+  TriSurface s = a;
+  const index_t n = a.num_vertices();
+  s.points.insert(s.points.end(), b.points.begin(), b.points.end());
+  for (Tri t : b.tris) s.tris.push_back({t[0] + n, t[1] + n, t[2] + n});
+  return s;
+}
+
+// A 1e6 translation changes nothing: the lattice of the box at the origin, moved.
+TEST_F(HostileInputs, HugeOffsetMeshesLikeTheOrigin) {
+  const HexDomMesh at0 = mesh_ok(write_surface("b0.off", box_surface(Vec3(2, 1, 1), Vec3::Zero())), "0.25");
+  const HexDomMesh far = mesh_ok(write_surface("b1.off", box_surface(Vec3(2, 1, 1), Vec3(1e6, -1e6, 1e6))), "0.25");
+  EXPECT_EQ(at0.hexes.size(), 128u);
+  EXPECT_EQ(far.hexes.size(), at0.hexes.size());
+  EXPECT_EQ(far.tets.size() + far.prisms.size() + far.pyramids.size(), 0u);
+  EXPECT_NEAR(census_cell_volumes(far).total_volume, 2.0, 1e-6);
+}
+
+// A 100:1 bar: its lattice, 200 x 2 x 2 hexes of 0.5.
+TEST_F(HostileInputs, VeryAnisotropicBoxIsItsLattice) {
+  const HexDomMesh m = mesh_ok(write_surface("bar.off", box_surface(Vec3(100, 1, 1), Vec3::Zero())), "0.5");
+  EXPECT_EQ(m.hexes.size(), 200u * 2u * 2u);
+  EXPECT_NEAR(census_cell_volumes(m).total_volume, 100.0, 1e-8);
+}
+
+// Two separate boxes: each its own lattice.
+TEST_F(HostileInputs, DisconnectedComponentsAreEachMeshed) {
+  const TriSurface two = join(box_surface(Vec3(2, 1, 1), Vec3::Zero()), box_surface(Vec3(1, 1, 1), Vec3(5, 0, 0)));
+  const HexDomMesh m = mesh_ok(write_surface("two.off", two), "0.25");
+  EXPECT_EQ(m.hexes.size(), 128u + 64u);
+  EXPECT_NEAR(census_cell_volumes(m).total_volume, 3.0, 1e-8);
+}
+
+// Every tet inverted (a mesher with the other orientation convention): reoriented, meshed.
+TEST_F(HostileInputs, InvertedTetMeshIsReoriented) {
+  const std::string head = "MeshVersionFormatted 2\nDimension 3\nVertices\n8\n";
+  std::string pts;
+  for (int k = 0; k < 8; ++k) pts += std::to_string(k & 1) + " " + std::to_string((k >> 1) & 1) + " " + std::to_string(k >> 2) + " 0\n";
+  // The unit cube in 6 tets around the diagonal 1-8, each listed with negative orientation.
+  const std::string tets = "Tetrahedra\n6\n1 8 4 2 0\n1 8 3 4 0\n1 8 7 3 0\n1 8 5 7 0\n1 8 6 5 0\n1 8 2 6 0\nEnd\n";
+  const std::string file = write_text("inverted.mesh", head + pts + tets);
+  const test::CliRun r = test::run_hexflow({"info", file});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("0 positive, 6 inverted"), std::string::npos) << r.out;
+  const HexDomMesh m = mesh_ok(file, "0.25");
+  EXPECT_EQ(m.hexes.size(), 64u);
+}
+
+TEST_F(HostileInputs, BrokenSurfacesAreRefusedInOneLine) {
+  const TriSurface a = box_surface(Vec3(2, 1, 1), Vec3::Zero());
+  // Self-intersecting: two boxes overlapping.
+  expect_refused(write_surface("overlap.off", join(a, box_surface(Vec3(1, 1, 1), Vec3(1.5, 0.5, 0.5)))));
+  // Non-manifold: two boxes sharing one edge (same vertex positions, welded by the reader or not).
+  expect_refused(write_surface("edge.off", join(a, box_surface(Vec3(1, 1, 1), Vec3(2, 1, 0)))));
+  // Duplicate vertices splitting the surface into unconnected faces: an open surface.
+  TriSurface dup = a;
+  for (Tri& t : dup.tris) {
+    if (&t - dup.tris.data() >= 4) break;
+    for (index_t& v : t) {
+      dup.points.push_back(dup.points[v]);
+      v = dup.num_vertices() - 1;
+    }
+  }
+  expect_refused(write_surface("dup.off", dup));
+  // Flat: every point on one plane.
+  TriSurface flat = a;
+  for (Vec3& p : flat.points) p.z() = 0;
+  expect_refused(write_surface("flat.off", flat));
+}
+
+TEST_F(HostileInputs, MalformedFilesAreRefusedInOneLine) {
+  // 2^31+ vertices declared: refused before any allocation of that size.
+  expect_refused(write_text("huge.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n3000000000\n0 0 0 0\n"));
+  expect_refused(write_text("huge.off", "OFF\n3000000000 1 0\n0 0 0\n"));
+  // An empty file and one cut in a number.
+  expect_refused(write_text("empty.off", ""));
+  expect_refused(write_text("cut.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3"));
+  // A tangled tet mesh: one tet of a cube inverted against the other five.
+  expect_refused(write_text("mixed.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n8\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
+                                          "1 1 0 0\n0 0 1 0\n1 0 1 0\n0 1 1 0\n1 1 1 0\nTetrahedra\n6\n1 8 4 2 0\n"
+                                          "1 8 4 3 0\n1 8 3 7 0\n1 8 7 5 0\n1 8 5 6 0\n1 8 6 2 0\nEnd\n"));
+  // Two tets touching at one vertex: a non-manifold boundary, refused before the frame field.
+  expect_refused(write_text("touch.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n7\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
+                                          "0 0 1 0\n-1 0 0 0\n0 -1 0 0\n0 0 -1 0\nTetrahedra\n2\n1 2 3 4 0\n"
+                                          "1 6 5 7 0\nEnd\n"));
+  // A tet mesh whose tets are all flat.
+  expect_refused(write_text("zero.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n2 0 0 0\n"
+                                         "3 0 0 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n"));
+}
+
+// A size field that is zero or NaN somewhere is refused before the frame field.
+TEST_F(HostileInputs, BadSizeFieldsAreRefused) {
+  const std::string box = write_surface("box.off", box_surface(Vec3(2, 1, 1), Vec3::Zero()));
+  for (const char* spec : {"linear:x:0:1", "linear:x:nan:1", "linear:x:1:-1"}) {
+    const test::CliRun r = test::run_hexflow({"mesh", box, "-o", path("out.mesh"), "--size-field", spec});
+    EXPECT_NE(r.code, 0) << spec;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(path("out.mesh"))) << spec;
+  }
+}
+
+}  // namespace
+}  // namespace hexflow
