@@ -1,6 +1,7 @@
 #include "cli.h"
 
 #include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/task_arena.h>
 #include <oneapi/tbb/info.h>
 
 #include <map>
@@ -77,9 +78,15 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
   try {
     std::unique_ptr<oneapi::tbb::global_control> limit;
-    if (common.threads > 0)
+    if (common.threads > 0) {
       limit = std::make_unique<oneapi::tbb::global_control>(oneapi::tbb::global_control::max_allowed_parallelism,
                                                             static_cast<std::size_t>(common.threads));
+      // An arena of exactly N slots: more threads than cores really splits the work N ways
+      // (the default arena would stay at the core count), fewer really limits it.
+      oneapi::tbb::task_arena arena(common.threads);
+      for (const CLI::App* sub : app.get_subcommands()) return arena.execute([&] { return actions.at(sub)(); });
+      return 2;
+    }
     for (const CLI::App* sub : app.get_subcommands()) return actions.at(sub)();
     return 2;
   } catch (const UsageError& e) {
