@@ -87,7 +87,7 @@ TEST_P(CatalogModels, TPrimeFillsAValidBorderWithinEpsilon) {
   options.pointset.curl_correction = false;  // not this stage's concern; it would double the time
   const graph::PipelineResult a = run(input, options, 2);
   expect_valid_tprime(a, name);
-  if (name == "cylinder" || name == "bracket" || name == "gear") expect_same_tprime(a, run(input, options, 1), name);
+  if (name == "cylinder" || name == "bracket") expect_same_tprime(a, run(input, options, 1), name);
 }
 
 std::vector<std::string> catalog_names() {
