@@ -9,6 +9,22 @@ if(HEXFLOW_SANITIZE)
     # still the pool's and never read as the object; every other UB check stays on.
     add_compile_options(-fno-sanitize=vptr)
     add_link_options(-fno-sanitize=vptr)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+      add_compile_options(-fsanitize-ignorelist=${CMAKE_CURRENT_LIST_DIR}/sanitizer-ignorelist.txt)
+    endif()
   endif()
   message(STATUS "hexflow: sanitizers ${_san}")
 endif()
+
+# libFuzzer: the driver links into the fuzz targets only (tests/fuzz); coverage instrumentation
+# (fuzzer-no-link) goes where the fuzzed code is: the engine (readers, mesh checks) and the graph
+# (input validation, stage wiring). Not the kernels: their comparison tracing would make the rest
+# of the suite, built in the same tree, ~2.5x slower.
+if(HEXFLOW_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "HEXFLOW_FUZZ needs Clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-16")
+endif()
+function(hexflow_fuzz_coverage target)
+  if(HEXFLOW_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()

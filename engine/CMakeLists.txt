@@ -31,3 +31,6 @@ target_include_directories(hexflow_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hexflow_engine PUBLIC TBB::tbb Eigen3::Eigen PRIVATE fmt::fmt)
 hexflow_set_warnings(hexflow_engine)
+hexflow_fuzz_coverage(hexflow_engine)
+hexflow_pch(hexflow_engine <Eigen/Core> <Eigen/Geometry> <tbb/parallel_for.h> <fmt/format.h> <vector> <string>
+            <algorithm> <filesystem>)

@@ -24,3 +24,4 @@ target_include_directories(hexflow_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hexflow_kernels PUBLIC hexflow::engine PRIVATE TetGen::TetGen)
 hexflow_set_warnings(hexflow_kernels)
+hexflow_pch(hexflow_kernels <Eigen/Dense> <tbb/parallel_for.h> <tbb/parallel_reduce.h> <vector> <algorithm>)

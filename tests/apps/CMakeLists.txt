@@ -18,5 +18,6 @@ if(NOT HEXFLOW_SANITIZE)
   target_link_libraries(test_determinism PRIVATE hexflow_test_support GTest::gtest_main hexflow_cli hexflow::datasets
     nlohmann_json::nlohmann_json)
   hexflow_set_warnings(test_determinism)
+  hexflow_pch_reuse(test_determinism hexflow_test_support)
   gtest_discover_tests(test_determinism DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS models)
 endif()

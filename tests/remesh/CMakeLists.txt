@@ -15,6 +15,7 @@ if(NOT HEXFLOW_SANITIZE)
   target_link_libraries(test_remesh_models PRIVATE hexflow_test_support GTest::gtest_main hexflow::graph
     hexflow::datasets)
   hexflow_set_warnings(test_remesh_models)
+  hexflow_pch_reuse(test_remesh_models hexflow_test_support)
   gtest_discover_tests(test_remesh_models TEST_FILTER "*CatalogModels*" DISCOVERY_TIMEOUT 120
     PROPERTIES TIMEOUT 900 LABELS models)
   gtest_discover_tests(test_remesh_models TEST_FILTER "*SharedDatasets*" DISCOVERY_TIMEOUT 120

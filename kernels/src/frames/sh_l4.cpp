@@ -10,10 +10,9 @@ namespace hexflow::kernels {
 namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr int kSamples = 30;
-// Exponents (i, j, k) of the quartic monomials and their multinomial coefficients 4!/(i!j!k!).
+// Exponents (i, j, k) of the quartic monomials.
 constexpr int kMonomials[15][3] = {{4, 0, 0}, {3, 1, 0}, {3, 0, 1}, {2, 2, 0}, {2, 1, 1}, {2, 0, 2}, {1, 3, 0}, {1, 2, 1},
                                    {1, 1, 2}, {1, 0, 3}, {0, 4, 0}, {0, 3, 1}, {0, 2, 2}, {0, 1, 3}, {0, 0, 4}};
-constexpr double kMultinomial[15] = {1, 4, 4, 6, 12, 6, 4, 12, 12, 4, 1, 4, 6, 4, 1};
 
 // Fixed generic directions (a Fibonacci sphere) and the pseudo-inverses of the basis sampled
 // there: 9 functions for pure degree-4 data, 10 (with the constant) for f_Q which has one.
@@ -38,8 +37,11 @@ struct Sampling {
       y10(n, 0) = 1;
       y10.row(n).tail<9>() = b.transpose();
     }
-    pinv9 = y9.completeOrthogonalDecomposition().pseudoInverse();
-    const Eigen::Matrix<double, 10, kSamples> p10 = y10.completeOrthogonalDecomposition().pseudoInverse();
+    // Least-squares pseudo-inverses (Y^T Y)^-1 Y^T: Y has full column rank and is well
+    // conditioned on these directions, and an orthogonal decomposition's templates cost ~40 s
+    // of compile time for a computation done once.
+    pinv9 = (y9.transpose() * y9).ldlt().solve(y9.transpose());
+    const Eigen::Matrix<double, 10, kSamples> p10 = (y10.transpose() * y10).ldlt().solve(y10.transpose());
     pinv10_deg4 = p10.bottomRows<9>();
     Eigen::Matrix<double, kSamples, 1> f;
     for (int n = 0; n < kSamples; ++n) f(n) = dirs[n].array().pow(4).sum();

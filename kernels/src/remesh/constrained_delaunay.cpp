@@ -6,6 +6,7 @@
 
 #include "../tetgen/tetgen_adapter.h"
 #include "hexflow/engine/errors.h"
+#include "hexflow/engine/parallel.h"
 #include "hexflow/engine/self_intersection.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "solid_classifier.h"
@@ -14,7 +15,6 @@ namespace hexflow::kernels {
 
 namespace {
 enum PointFate : std::uint8_t { kOnBorder, kInterior, kTooClose, kOutside };
-constexpr std::size_t kGrainQuery = 256;
 }  // namespace
 
 TPrimeResult constrained_delaunay(std::span<const Vec3> points, std::span<const Tri> border, const TPrimeParams& params) {

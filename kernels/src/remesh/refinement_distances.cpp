@@ -13,7 +13,6 @@
 namespace hexflow::kernels::detail {
 
 namespace {
-constexpr std::size_t kGrainQuery = 256;  // closest-point queries per task
 using Range = oneapi::tbb::blocked_range<std::size_t>;
 }  // namespace
 

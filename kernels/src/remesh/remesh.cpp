@@ -30,7 +30,6 @@ namespace {
 using detail::RestrictedDelaunay;
 using detail::SolidClassifier;
 
-constexpr std::size_t kGrainQuery = 256;  // closest-point queries per task
 // Jitter of the seeds for the Delaunay combinatorics (x h): far above rounding noise, far below
 // any distance that matters.
 constexpr double kJitter = 1e-6;

@@ -9,6 +9,8 @@ namespace hexflow {
 
 /// Items per task for cheap per-element loops (one tet, one vertex, one facet).
 inline constexpr std::size_t kGrainCheap = 4096;
+/// Items per task for loops of tree queries (closest point, point location): ~microseconds each.
+inline constexpr std::size_t kGrainQuery = 256;
 /// Fixed block size of deterministic reductions: the summation tree depends only on n.
 inline constexpr std::size_t kGrainReduce = 2048;
 

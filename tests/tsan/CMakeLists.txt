@@ -1,0 +1,15 @@
+# The parallel kernels' tests under ThreadSanitizer (HEXFLOW_SANITIZE=thread, oneTBB itself
+# built with TSan: scripts/build-tbb-tsan.sh): CSR assembly and CG, the concurrent spatial hash
+# and the extraction, template matching and the vertex-locked selection. The same test sources
+# as the other passes, gathered into one executable that needs no pipeline and no CLI.
+hexflow_add_test(test_tsan_kernels
+  ../kernels/test_sparse.cpp
+  ../pointset/test_spatial_hash.cpp
+  ../pointset/pointset_fixture.cpp
+  ../pointset/test_extraction.cpp
+  ../recombine/grid_generator.cpp
+  ../recombine/test_matching.cpp
+  ../recombine/test_selection.cpp
+)
+target_include_directories(test_tsan_kernels PRIVATE ../pointset ../recombine)
+target_link_libraries(test_tsan_kernels PRIVATE hexflow::kernels hexflow::datasets)
