@@ -216,6 +216,34 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   detail::BorderToSurface to_surface;
   detail::CentreLabels labels;
   bool converged = false;
+  // Last resort, when every far sample lies within epsilon/20 of a seed: a seed whose restricted
+  // Voronoi cell crosses no Voronoi edge on dT has no facet, and a second seed that close does
+  // not change that (david at 5000 points). Four points of dT around the sample, epsilon/4 away
+  // in the tangent plane of its input triangle, split that cell both ways.
+  auto split_orphan_cells = [&](const auto& far, double spacing) {
+    std::size_t n = 0;
+    detail::SpacingGrid grid(spacing);
+    for (const auto& f : far) {
+      if (!grid.far_from_all(f.point)) continue;
+      const ClosestPoint c = solid.tree().closest_point(f.point);
+      if (c.tri == kInvalid) continue;
+      const Tri& t = in.boundary.tris[c.tri];
+      const Vec3& a = in.boundary.points[t[0]];
+      const Vec3 normal = (in.boundary.points[t[1]] - a).cross(in.boundary.points[t[2]] - a).normalized();
+      if (!normal.allFinite()) continue;
+      const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+      bool any = false;
+      for (const Vec3& dir : {t1, Vec3(-t1), t2, Vec3(-t2)}) {
+        const Vec3 q = solid.tree().closest_point(f.point + 0.25 * res.epsilon * dir).point;
+        if (!seed_grid.far_from_all(q, 0.05 * res.epsilon)) continue;
+        add_seed(q);
+        ++n;
+        any = true;
+      }
+      if (any) grid.insert(f.point);
+    }
+    return n;
+  };
   for (;;) {
     rdt = detail::restricted_delaunay(seeds, solid, kJitter * res.h, &labels);
     ++res.rounds;
@@ -282,6 +310,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
       }
       if (added > 0) break;
     }
+    if (added == 0) added = split_orphan_cells(far, batch);
     res.refinement_points += added;
     ++refine_rounds;
     if (added == 0) break;  // every far sample sits on a seed already: more rounds change nothing
