@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The test job: install what is missing, then three builds of the suite, each run with ctest:
-#  1. Release (GCC, -Werror): every test; label "models" (the pipeline on every catalog model)
-#     runs here only, label "datasets" (the shared models, minutes) only in test-models.sh.
+#  1. Release (GCC, -Werror): every test; label "models" (the pipeline on the CAD parts of the
+#     catalog, minutes) runs here only, label "datasets" (the shared models) only in
+#     test-models.sh.
 #  2. Clang with AddressSanitizer + UndefinedBehaviorSanitizer + libFuzzer coverage: the suite
-#     again, and each fuzz target for HEXFLOW_FUZZ_SECONDS from its seed corpus.
+#     again (the simple catalog solids through the whole pipeline included), and each fuzz
+#     target for HEXFLOW_FUZZ_SECONDS from its seed corpus.
 #  3. Clang with ThreadSanitizer, oneTBB rebuilt with it: the parallel kernels' tests.
 # Any sanitizer report fails the run. Unity builds (CMAKE_UNITY_BUILD) halve the build time
 # on two cores; everyday builds (build.sh alone) compile file by file.

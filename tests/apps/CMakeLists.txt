@@ -12,12 +12,12 @@ target_link_libraries(test_interrupt PRIVATE hexflow::engine hexflow::datasets)
 target_compile_definitions(test_interrupt PRIVATE HEXFLOW_BIN="$<TARGET_FILE:hexflow>")
 add_dependencies(test_interrupt hexflow)
 
-# The whole pipeline at 1, 2 and 8 threads on three models: Release pass only (label models).
-if(NOT HEXFLOW_SANITIZE)
-  add_executable(test_determinism test_determinism.cpp)
-  target_link_libraries(test_determinism PRIVATE hexflow_test_support GTest::gtest_main hexflow_cli hexflow::datasets
-    nlohmann_json::nlohmann_json)
-  hexflow_set_warnings(test_determinism)
-  hexflow_pch_reuse(test_determinism hexflow_test_support)
-  gtest_discover_tests(test_determinism DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS models)
-endif()
+# The whole pipeline at 1, 2 and 8 threads on three models: the L-block in every pass, the
+# cylinder and the engine block in the Release pass only (label models).
+add_executable(test_determinism test_determinism.cpp)
+target_link_libraries(test_determinism PRIVATE hexflow_test_support GTest::gtest_main hexflow_cli hexflow::datasets
+  nlohmann_json::nlohmann_json)
+hexflow_set_warnings(test_determinism)
+hexflow_pch_reuse(test_determinism hexflow_test_support)
+gtest_discover_tests(test_determinism TEST_FILTER "*/lblock" DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+gtest_discover_tests(test_determinism TEST_FILTER "*-*/lblock" DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS models)
