@@ -13,6 +13,7 @@ add_library(hexflow_engine
   src/cell_tables.cpp
   src/hexdom_mesh.cpp
   src/mesh_edges.cpp
+  src/spatial_order.cpp
   src/aabb_tree.cpp
   src/aabb_queries.cpp
   src/self_intersection.cpp

@@ -10,6 +10,7 @@
 #include "boundary_frames.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
+#include "hexflow/engine/spatial_order.h"
 #include "frame_system.h"
 #include "vertex_graph.h"
 
@@ -29,29 +30,12 @@ void for_each(std::size_t n, std::size_t grain, F&& f) {
 // All vertices, the non-locked ones first, each group sorted by the Morton code of the position
 // in the bounding box (21 bits per axis), then by id.
 std::vector<VertId> morton_order(const TetMesh& mesh, const std::vector<FrameVertexKind>& kind) {
-  const std::size_t nv = mesh.points.size();
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  for (const Vec3& x : mesh.points) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-  const Vec3 scale = (hi - lo).cwiseMax(Vec3::Constant(1e-300)).cwiseInverse() * double((1 << 21) - 1);
-  auto spread = [](std::uint64_t v) {  // bit b of v to bit 3b
-    v &= 0x1fffff;
-    v = (v | v << 32) & 0x1f00000000ffffULL;
-    v = (v | v << 16) & 0x1f0000ff0000ffULL;
-    v = (v | v << 8) & 0x100f00f00f00f00fULL;
-    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-    v = (v | v << 2) & 0x1249249249249249ULL;
-    return v;
-  };
-  std::vector<std::pair<std::uint64_t, VertId>> key(nv);
-  for_each(nv, kGrainCheap, [&](std::size_t v) {
-    const Vec3 f = (mesh.points[v] - lo).cwiseProduct(scale);
-    const std::uint64_t code = spread(std::uint64_t(f.x())) | spread(std::uint64_t(f.y())) << 1 | spread(std::uint64_t(f.z())) << 2;
-    key[v] = {code >> 1 | std::uint64_t{kind[v] == FrameVertexKind::Locked} << 63, static_cast<VertId>(v)};
+  const MortonCoder code(bounding_box(mesh.points));
+  std::vector<std::uint64_t> key(mesh.points.size());
+  for_each(key.size(), kGrainCheap, [&](std::size_t v) {
+    key[v] = code(mesh.points[v]) >> 1 | std::uint64_t{kind[v] == FrameVertexKind::Locked} << 63;
   });
-  oneapi::tbb::parallel_sort(key.begin(), key.end());
-  std::vector<VertId> order(nv);
-  for_each(nv, kGrainCheap, [&](std::size_t i) { order[i] = key[i].second; });
-  return order;
+  return order_by_key(key);
 }
 
 std::vector<double> vertex_sizes(const TetMesh& mesh, double mean_edge, const FrameFieldParams& p) {

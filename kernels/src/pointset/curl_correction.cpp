@@ -5,10 +5,12 @@
 #include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/kernels/sparse/pcg.h"
 
 namespace hexflow::kernels {
@@ -23,29 +25,83 @@ struct BoundaryRow {
   std::uint8_t axis;
 };
 
-// The constraint matrix A, matrix-free: rows 3 r .. 3 r + 2 close regular triangle r,
-// then one row per boundary row.
+// A cube rotation as a signed permutation: (R v)[d] = sign[d] v[perm[d]].
+struct SignedPermutation {
+  std::array<std::uint8_t, 3> perm;
+  std::array<double, 3> sign;
+};
+
+SignedPermutation signed_permutation(CubeRotation r) {
+  SignedPermutation t{};
+  for (int d = 0; d < 3; ++d) t.perm[d] = r.perm()[d], t.sign[d] = r.sign()[d];
+  return t;
+}
+
+// The entries of A^T per incidence, as signed "permutations" of the row's three values, so that
+// the transpose product has no branch: 0..23 R^T (role jk), then +I (role ij), -I (role ik),
+// and e_d y[0] for a boundary row constraining axis d.
+constexpr std::uint8_t kPlus = CubeRotation::kCount, kMinus = kPlus + 1, kBoundary = kMinus + 1;
+
+const std::array<SignedPermutation, kBoundary + 3>& transpose_ops() {
+  static const auto table = [] {
+    std::array<SignedPermutation, kBoundary + 3> t{};
+    for (int i = 0; i < CubeRotation::kCount; ++i) t[i] = signed_permutation(CubeRotation::from_index(i).inverse());
+    t[kPlus] = {{0, 1, 2}, {1, 1, 1}};
+    t[kMinus] = {{0, 1, 2}, {-1, -1, -1}};
+    for (int d = 0; d < 3; ++d) {
+      t[kBoundary + d] = {{0, 0, 0}, {0, 0, 0}};
+      t[kBoundary + d].sign[d] = 1;
+    }
+    return t;
+  }();
+  return table;
+}
+
+const std::array<SignedPermutation, CubeRotation::kCount>& rotations() {
+  static const auto table = [] {
+    std::array<SignedPermutation, CubeRotation::kCount> t{};
+    for (int i = 0; i < CubeRotation::kCount; ++i) t[i] = signed_permutation(CubeRotation::from_index(i));
+    return t;
+  }();
+  return table;
+}
+
+// The constraint matrix A, matrix-free, in its own numbering: columns (3 per edge) and closure
+// rows (3 per FF-regular triangle) both in Morton order of the edge midpoints / triangle
+// centroids, then one row per boundary row. Each product is a gather of neighbour values; in the
+// mesh's numbering those reads miss the cache almost every time (measured: 2/3 of the solve's
+// cycles waited on two loads), along a space-filling curve they mostly hit.
 class ConstraintMatrix {
  public:
-  ConstraintMatrix(const MeshTriangles& tris, const std::vector<TriId>& regular, std::vector<BoundaryRow> boundary,
-                   const EdgeTransport& transport, std::size_t num_edges)
-      : tris_(tris), regular_(regular), boundary_(std::move(boundary)), r_(transport.rotation), num_edges_(num_edges) {
+  ConstraintMatrix(std::span<const Vec3> points, const MeshEdges& edges, const MeshTriangles& tris,
+                   const std::vector<TriId>& regular, const std::vector<BoundaryRow>& boundary,
+                   const EdgeTransport& transport)
+      : num_edges_(edges.edges.size()), num_tris_(regular.size()) {
+    number_columns(points, edges);
+    number_rows(points, tris, regular, transport);
+    boundary_.resize(boundary.size());
+    for (std::size_t b = 0; b < boundary.size(); ++b)
+      boundary_[b] = {static_cast<EdgeId>(col_of_edge_[boundary[b].edge]), boundary[b].axis};
     build_incidence();
   }
 
-  std::size_t rows() const { return 3 * regular_.size() + boundary_.size(); }
+  std::size_t rows() const { return 3 * num_tris_ + boundary_.size(); }
   std::size_t cols() const { return 3 * num_edges_; }
-  std::size_t closure_rows() const { return 3 * regular_.size(); }
+  std::size_t closure_rows() const { return 3 * num_tris_; }
   std::size_t boundary_rows() const { return boundary_.size(); }
+  // Column block of mesh edge e.
+  std::size_t column(EdgeId e) const { return col_of_edge_[e]; }
 
-  // y = A x, x of 3 per edge.
+  // y = A x, x of 3 per column block.
   void apply(std::span<const double> x, std::span<double> y) const {
-    auto xe = [&](EdgeId e) { return Vec3(x[3 * e], x[3 * e + 1], x[3 * e + 2]); };
-    oneapi::tbb::parallel_for(Range(0, regular_.size(), kGrainCheap), [&](const Range& rr) {
+    const auto& rot = rotations();
+    oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
       for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
-        const auto& e = tris_.edges[regular_[k]];
-        const Vec3 v = xe(e[0]) + r_[e[0]].apply(xe(e[1])) - xe(e[2]);
-        for (int d = 0; d < 3; ++d) y[3 * k + d] = v[d];
+        const double* x0 = &x[3 * std::size_t{tri_cols_[k][0]}];
+        const double* x1 = &x[3 * std::size_t{tri_cols_[k][1]}];
+        const double* x2 = &x[3 * std::size_t{tri_cols_[k][2]}];
+        const SignedPermutation& r = rot[tri_rot_[k]];
+        for (int d = 0; d < 3; ++d) y[3 * k + d] = x0[d] + r.sign[d] * x1[r.perm[d]] - x2[d];
       }
     });
     const std::size_t base = closure_rows();
@@ -54,25 +110,16 @@ class ConstraintMatrix {
     });
   }
 
-  // x = A^T y: a gather per edge over its incidences, in a fixed order (deterministic).
+  // x = A^T y: a gather per column block over its incidences, in a fixed order (deterministic).
   void apply_transpose(std::span<const double> y, std::span<double> x) const {
-    const std::size_t base = closure_rows();
+    const auto& ops = transpose_ops();
     oneapi::tbb::parallel_for(Range(0, num_edges_, kGrainCheap), [&](const Range& rr) {
       for (std::size_t e = rr.begin(); e != rr.end(); ++e) {
-        Vec3 acc = Vec3::Zero();
+        double acc[3] = {0, 0, 0};
         for (std::size_t k = ptr_[e]; k != ptr_[e + 1]; ++k) {
-          const std::uint64_t entry = entries_[k];
-          if (entry < base) {
-            const std::size_t tri = entry / 3;
-            const Vec3 yt(y[3 * tri], y[3 * tri + 1], y[3 * tri + 2]);
-            switch (entry % 3) {
-              case 0: acc += yt; break;
-              case 1: acc += r_[tris_.edges[regular_[tri]][0]].inverse().apply(yt); break;
-              default: acc -= yt; break;
-            }
-          } else {
-            acc[boundary_[entry - base].axis] += y[entry];
-          }
+          const double* yt = &y[row_[k]];
+          const SignedPermutation& t = ops[op_[k]];
+          for (int d = 0; d < 3; ++d) acc[d] += t.sign[d] * yt[t.perm[d]];
         }
         for (int d = 0; d < 3; ++d) x[3 * e + d] = acc[d];
       }
@@ -80,26 +127,76 @@ class ConstraintMatrix {
   }
 
  private:
-  // Incidences (edge, entry) sorted by edge then entry; entry = 3 k + role for closure rows
+  void number_columns(std::span<const Vec3> points, const MeshEdges& edges) {
+    const MortonCoder code(bounding_box(points));
+    std::vector<std::uint64_t> key(num_edges_);
+    oneapi::tbb::parallel_for(Range(0, num_edges_, kGrainCheap), [&](const Range& rr) {
+      for (std::size_t e = rr.begin(); e != rr.end(); ++e)
+        key[e] = code(0.5 * (points[edges.edges[e][0]] + points[edges.edges[e][1]]));
+    });
+    const std::vector<index_t> order = order_by_key(key);
+    col_of_edge_.resize(num_edges_);
+    oneapi::tbb::parallel_for(Range(0, num_edges_, kGrainCheap), [&](const Range& rr) {
+      for (std::size_t c = rr.begin(); c != rr.end(); ++c) col_of_edge_[order[c]] = static_cast<index_t>(c);
+    });
+  }
+
+  void number_rows(std::span<const Vec3> points, const MeshTriangles& tris, const std::vector<TriId>& regular,
+                   const EdgeTransport& transport) {
+    const MortonCoder code(bounding_box(points));
+    std::vector<std::uint64_t> key(num_tris_);
+    oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
+      for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
+        const auto& v = tris.verts[regular[k]];
+        key[k] = code((points[v[0]] + points[v[1]] + points[v[2]]) / 3.0);
+      }
+    });
+    const std::vector<index_t> order = order_by_key(key);
+    tri_cols_.resize(num_tris_);
+    tri_rot_.resize(num_tris_);
+    oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
+      for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
+        const auto& e = tris.edges[regular[order[k]]];
+        for (int role = 0; role < 3; ++role) tri_cols_[k][role] = col_of_edge_[e[role]];
+        tri_rot_[k] = transport.rotation[e[0]].id;
+      }
+    });
+  }
+
+  // Incidences (column, entry) sorted by column then entry; entry = 3 k + role for closure rows
   // (role 0: ij, 1: jk, 2: ik) and closure_rows() + b for boundary row b.
   void build_incidence() {
     const std::size_t nc = closure_rows();
     std::vector<std::uint64_t> pairs(nc + boundary_.size());
-    oneapi::tbb::parallel_for(Range(0, regular_.size(), kGrainCheap), [&](const Range& rr) {
+    oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
       for (std::size_t k = rr.begin(); k != rr.end(); ++k)
         for (std::size_t role = 0; role < 3; ++role)
-          pairs[3 * k + role] = (std::uint64_t{tris_.edges[regular_[k]][role]} << 32) | (3 * k + role);
+          pairs[3 * k + role] = (std::uint64_t{tri_cols_[k][role]} << 32) | (3 * k + role);
     });
     oneapi::tbb::parallel_for(Range(0, boundary_.size(), kGrainCheap), [&](const Range& rr) {
       for (std::size_t b = rr.begin(); b != rr.end(); ++b)
         pairs[nc + b] = (std::uint64_t{boundary_[b].edge} << 32) | (nc + b);
     });
     oneapi::tbb::parallel_sort(pairs.begin(), pairs.end());  // keys are unique: deterministic
-    entries_.resize(pairs.size());
-    ptr_.assign(num_edges_ + 1, 0);
+    row_.resize(pairs.size());
+    op_.resize(pairs.size());
     oneapi::tbb::parallel_for(Range(0, pairs.size(), kGrainCheap), [&](const Range& rr) {
-      for (std::size_t k = rr.begin(); k != rr.end(); ++k) entries_[k] = pairs[k] & 0xffffffffu;
+      for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
+        const std::size_t entry = pairs[k] & 0xffffffffu;
+        if (entry >= nc) {
+          row_[k] = static_cast<std::uint32_t>(entry);
+          op_[k] = static_cast<std::uint8_t>(kBoundary + boundary_[entry - nc].axis);
+          continue;
+        }
+        row_[k] = static_cast<std::uint32_t>(entry - entry % 3);  // the triangle's first row
+        switch (entry % 3) {
+          case 0: op_[k] = kPlus; break;
+          case 1: op_[k] = tri_rot_[entry / 3]; break;
+          default: op_[k] = kMinus; break;
+        }
+      }
     });
+    ptr_.assign(num_edges_ + 1, 0);
     oneapi::tbb::parallel_for(Range(0, num_edges_ + 1, kGrainCheap), [&](const Range& rr) {
       for (std::size_t e = rr.begin(); e != rr.end(); ++e)
         ptr_[e] = static_cast<std::size_t>(
@@ -107,13 +204,14 @@ class ConstraintMatrix {
     });
   }
 
-  const MeshTriangles& tris_;
-  const std::vector<TriId>& regular_;
-  std::vector<BoundaryRow> boundary_;
-  const std::vector<CubeRotation>& r_;
-  std::size_t num_edges_;
+  std::size_t num_edges_, num_tris_;
+  std::vector<index_t> col_of_edge_;
+  std::vector<std::array<index_t, 3>> tri_cols_;  // column blocks of roles ij, jk, ik
+  std::vector<std::uint8_t> tri_rot_;             // R_ij of role ij's edge
+  std::vector<BoundaryRow> boundary_;             // edge = column block
   std::vector<std::size_t> ptr_;
-  std::vector<std::uint32_t> entries_;
+  std::vector<std::uint32_t> row_;  // first row of the incidence
+  std::vector<std::uint8_t> op_;    // index into transpose_ops()
 };
 
 // y -> A A^T y.
@@ -185,14 +283,15 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
     return result;
   }
   const std::vector<TriId> regular = regular_triangles(ff_singular);
-  const ConstraintMatrix a(tris, regular, boundary_rows(points, edges, tris, frames, transport, params.aligned_cos), transport, ne);
+  const ConstraintMatrix a(points, edges, tris, regular,
+                           boundary_rows(points, edges, tris, frames, transport, params.aligned_cos), transport);
   result.closure_rows = a.closure_rows();
   result.boundary_rows = a.boundary_rows();
 
   std::vector<double> g(3 * ne), ag(a.rows()), y(a.rows(), 0.0), c(3 * ne);
   oneapi::tbb::parallel_for(Range(0, ne, kGrainCheap), [&](const Range& rr) {
     for (std::size_t e = rr.begin(); e != rr.end(); ++e)
-      for (int d = 0; d < 3; ++d) g[3 * e + d] = transport.gradient[e][d];
+      for (int d = 0; d < 3; ++d) g[3 * a.column(static_cast<EdgeId>(e)) + d] = transport.gradient[e][d];
   });
   a.apply(g, ag);
   const double ag_norm = std::sqrt(dot(ag, ag));
@@ -235,13 +334,14 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
   std::vector<std::uint8_t> clamped(ne, 0);
   oneapi::tbb::parallel_for(Range(0, ne, kGrainCheap), [&](const Range& rr) {
     for (std::size_t e = rr.begin(); e != rr.end(); ++e) {
-      Vec3 ce(c[3 * e], c[3 * e + 1], c[3 * e + 2]);
+      const std::size_t col = a.column(static_cast<EdgeId>(e));
+      Vec3 ce(c[3 * col], c[3 * col + 1], c[3 * col + 2]);
       const double limit = params.gamma * transport.gradient[e].norm();
       const double norm = ce.norm();
       if (norm > limit) {
         ce *= limit / norm;
         clamped[e] = 1;
-        for (int d = 0; d < 3; ++d) c[3 * e + d] = ce[d];
+        for (int d = 0; d < 3; ++d) c[3 * col + d] = ce[d];
       }
       result.correction[e] = ce;
     }

@@ -15,6 +15,13 @@ namespace hexflow::kernels {
 namespace {
 using Range = oneapi::tbb::blocked_range<std::size_t>;
 
+// Two running sums carried through one deterministic reduction.
+struct Dots2 {
+  double rz = 0, rr = 0;
+  Dots2 operator+(const Dots2& o) const { return {rz + o.rz, rr + o.rr}; }
+  Dots2& operator+=(const Dots2& o) { return *this = *this + o; }
+};
+
 template <class F>
 void for_each_index(std::size_t n, F&& f) {
   oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& r) {
@@ -106,16 +113,18 @@ PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, s
     const double pq = dot(p, q);
     if (!(pq > 0)) break;  // A not positive definite along p (or breakdown): stop, report
     const double alpha = rz / pq;
-    for_each_index(n, [&](std::size_t i) {
+    // One sweep updates x, r, z and sums r.z and r.r: the vectors are read once per iteration
+    // instead of three times. Same split as dot(), so the sums are as deterministic.
+    const Dots2 sums = deterministic_sum(n, Dots2{}, [&](std::size_t i) {
       x[i] += alpha * p[i];
       r[i] -= alpha * q[i];
       z[i] = inv_diag[i] * r[i];
+      return Dots2{r[i] * z[i], r[i] * r[i]};
     });
-    const double rz_next = dot(r, z);
-    const double beta = rz_next / rz;
-    rz = rz_next;
+    const double beta = sums.rz / rz;
+    rz = sums.rz;
     for_each_index(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
-    rnorm = std::sqrt(dot(r, r));
+    rnorm = std::sqrt(sums.rr);
     if (++it % 16 == 0) progress_tick();
   }
   result.iterations = it;

@@ -19,7 +19,10 @@ namespace hexflow::kernels {
 
 struct CurlCorrectionParams {
   double gamma = 0.35;       ///< max |c_ij| / |g_ij|; 0 turns the correction off
-  double tolerance = 1e-4;   ///< relative residual of the CG solve (the clamp rounds it off anyway)
+  /// Relative residual of the CG solve. The clamp rounds the solution off anyway: on fandisk and
+  /// the bracket (0.7-0.9 M tets) 1e-3 and 1e-4 give PGP-singular counts within 0.3% of each
+  /// other, and 1e-4 takes 20% more iterations (and often exceeds 1000).
+  double tolerance = 1e-3;
   int max_iterations = 1000;  ///< the clamp makes a longer solve moot; `converged` says if it stopped early
   /// A boundary face constrains the frame axis within acos(aligned_cos) of its normal.
   double aligned_cos = 0.9238795325112867;  // cos(pi/8), as the PGP locks
