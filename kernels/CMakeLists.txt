@@ -18,6 +18,7 @@ add_library(hexflow_kernels
   src/check/cell_corners.cpp
   src/check/face_matching.cpp
   src/check/mesh_check.cpp
+  src/check/partition_check.cpp
 )
 add_library(hexflow::kernels ALIAS hexflow_kernels)
 target_include_directories(hexflow_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,5 +1,8 @@
-// hexflow check MESH [--ref INPUT]: validates a hex-dominant mesh; exit 1 on any violation.
+// hexflow check MESH [--ref INPUT] [--tets TPRIME]: validates a hex-dominant mesh; exit 1 on any violation.
 #include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include "commands.h"
 #include "validators.h"
@@ -11,7 +14,7 @@ namespace hexflow::apps {
 
 namespace {
 struct CheckArgs {
-  std::string mesh, ref, report;
+  std::string mesh, ref, tets, report;
   double volume_tolerance = 0.05;
   bool force = false;
 };
@@ -20,6 +23,7 @@ int check(const CheckArgs& a, Streams io) {
   if (!a.report.empty()) io::check_writable(a.report, a.force);
   graph::CheckOptions o;
   o.reference = a.ref;
+  o.tets = a.tets;
   o.volume_tolerance = a.volume_tolerance;
   const graph::CheckRun run = graph::check_mesh_file(a.mesh, o);
   const auto& r = run.result;
@@ -41,6 +45,13 @@ int check(const CheckArgs& a, Streams io) {
                           a.volume_tolerance);
   else
     io.out << fmt::format("volume: {:.10g}\n", r.volume);
+  if (r.partition) {
+    const auto& q = *r.partition;
+    io.out << fmt::format("partition: {} reference tets ({} flat on a shared quad); volume as tets {:.10g} against "
+                          "{:.10g} (relative difference {:.3g})\n",
+                          q.tets, q.shared_slivers, q.partition_volume, q.tet_volume,
+                          std::abs(q.partition_volume - q.tet_volume) / std::max(std::abs(q.tet_volume), 1e-300));
+  }
   if (r.ok()) {
     io.out << fmt::format("{}: ok\n", a.mesh);
     return 0;
@@ -58,10 +69,14 @@ int check(const CheckArgs& a, Streams io) {
 Action add_check_command(CLI::App& app, CommonOptions& common, Streams io) {
   auto* cmd = app.add_subcommand("check", "Validate a hex-dominant mesh: positive cells (every corner), conformity "
                                           "(a quad against two triangles tolerated), no forbidden configuration, "
-                                          "closed boundary, volume against --ref; exit 1 on any violation");
+                                          "closed boundary, volume against --ref, partition of --tets; exit 1 on "
+                                          "any violation");
   auto a = std::make_shared<CheckArgs>();
   cmd->add_option("MESH", a->mesh, "Hex-dominant mesh (.mesh .msh .vtu)")->required();
   cmd->add_option("--ref", a->ref, "Input it was made from (tet mesh or closed surface): compare the volumes");
+  cmd->add_option("--tets", a->tets,
+                  "Tet mesh the cells were recombined from (hexflow mesh --dump DIR writes DIR/tprime.mesh): check that "
+                  "every tet lies in exactly one cell and that each cell's tets tile it (volume to 1e-9)");
   cmd->add_option("--volume-tolerance", a->volume_tolerance,
                   "Relative volume difference allowed against --ref (default 0.05: the output's boundary "
                   "approximates the input's within epsilon x the size, which moves the volume at coarse sizes)")

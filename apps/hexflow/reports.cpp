@@ -88,8 +88,18 @@ nlohmann::json check_json(const kernels::MeshCheckResult& c) {
     if (c.violations[k].count)
       v[kernels::violation_name(static_cast<kernels::Violation>(k))] = {{"count", c.violations[k].count},
                                                                          {"first", c.violations[k].first}};
+  nlohmann::json partition = nullptr;
+  if (c.partition) {
+    const auto& q = *c.partition;
+    partition = {{"reference_tets", q.tets},
+                 {"shared_slivers", q.shared_slivers},
+                 {"reference_volume", q.tet_volume},
+                 {"volume_as_tets", q.partition_volume},
+                 {"relative_difference", std::abs(q.partition_volume - q.tet_volume) / std::max(std::abs(q.tet_volume), 1e-300)}};
+  }
   return {{"ok", c.ok()},
           {"volume", c.volume},
+          {"partition", partition},
           {"interior_faces", c.interior_faces},
           {"quad_triangle_pairs", c.quad_triangle_pairs},
           {"boundary_triangles", c.boundary_triangles},

@@ -30,6 +30,14 @@ CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& 
   kernels::MeshCheckParams p;
   p.volume_tolerance = options.volume_tolerance;
   if (!options.reference.empty()) p.reference_volume = run.reference_volume = reference_volume(options.reference);
+  TetMesh tets;
+  if (!options.tets.empty()) {
+    const io::VolumeFile t = io::read_volume(options.tets);
+    if (t.mesh.tets.empty() || t.mesh.num_cells() != t.mesh.tets.size())
+      throw InputError(options.tets.string(), {}, "the partition reference must be a tet mesh (with tets only)");
+    tets = to_tet_mesh(t.mesh);
+    p.reference_tets = &tets;
+  }
   run.result = kernels::check_hexdom(f.mesh, p);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return run;

@@ -268,6 +268,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
       kernels::MeshCheckParams cp;
       cp.reference_volume = out.tprime_volume;
       cp.volume_tolerance = options.check_volume_tolerance;
+      cp.reference_tets = &out.tprime.mesh;  // the exact test: the cells regroup T's tets
       out.check = kernels::check_hexdom(out.recombined.mesh, cp);
     });
     return CheckedMsg{};

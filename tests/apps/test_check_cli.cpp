@@ -66,6 +66,33 @@ TEST_F(CheckCli, ValidMeshPassesWithItsCounts) {
   EXPECT_EQ(test::run_hexflow({"check", mesh, "--ref", path("ref.msh")}).code, 0);
 }
 
+TEST_F(CheckCli, PartitionOfTheTetsItCameFrom) {
+  const std::string mesh = write("ok.mesh", two_cubes());
+  TetMesh t;
+  t.points = two_cubes().points;
+  for (const Hex& h : two_cubes().hexes) {
+    const int kuhn[6][4] = {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}};
+    for (const auto& k : kuhn) t.tets.push_back({h[k[0]], h[k[1]], h[k[2]], h[k[3]]});
+  }
+  io::write_volume(path("tprime.mesh"), to_hexdom(t), {});
+  const test::CliRun r = test::run_hexflow({"check", mesh, "--tets", path("tprime.mesh"), "--report", path("p.json")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("partition: 12 reference tets"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(test::read_file(path("p.json")));
+  EXPECT_EQ(j["partition"]["reference_tets"].get<std::size_t>(), 12u);
+  EXPECT_NEAR(j["partition"]["volume_as_tets"].get<double>(), 2.0, 1e-15);
+  EXPECT_LE(j["partition"]["relative_difference"].get<double>(), 1e-15);
+  // One tet short: the second cube is not tiled by what is left.
+  t.tets.pop_back();
+  io::write_volume(path("short.mesh"), to_hexdom(t), {});
+  expect_failure_line(test::run_hexflow({"check", mesh, "--tets", path("short.mesh")}), "ok.mesh",
+                      "hexahedron 1: 5 reference tets do not tile it");
+  // The reference must be tets only.
+  const test::CliRun h = test::run_hexflow({"check", mesh, "--tets", mesh});
+  EXPECT_EQ(h.code, 1);
+  EXPECT_NE(h.err.find("must be a tet mesh"), std::string::npos) << h.err;
+}
+
 TEST_F(CheckCli, DamagedMeshesFailWithOneLine) {
   HexDomMesh inverted = two_cubes();
   std::swap_ranges(inverted.hexes[1].begin(), inverted.hexes[1].begin() + 4, inverted.hexes[1].begin() + 4);

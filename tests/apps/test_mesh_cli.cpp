@@ -117,6 +117,16 @@ TEST_F(MeshCli, BoxBecomesItsHexLattice) {
   EXPECT_EQ(j["refinement"]["refinement_points"].get<std::size_t>(), 0u);
   for (const char* f : {"frames.vtu", "points.xyz", "border.obj", "tprime.mesh"})
     EXPECT_TRUE(std::filesystem::exists(dir / "stages" / f)) << f;
+  // The output is T' regrouped: every tet of T' in exactly one hex, T's volume to rounding.
+  const auto& part = j["check"]["partition"];
+  EXPECT_EQ(part["reference_tets"].get<std::size_t>(), j["tprime"]["tets"].get<std::size_t>());
+  EXPECT_LE(part["relative_difference"].get<double>(), 1e-12);
+  EXPECT_NEAR(part["volume_as_tets"].get<double>(), 2.0, 1e-9);
+  const CliRun c = hexflow_cli({"check", path("box.mesh"), "--tets", (dir / "stages" / "tprime.mesh").string()});
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("partition: " + std::to_string(part["reference_tets"].get<std::size_t>()) + " reference tets"),
+            std::string::npos)
+      << c.out;
   // One progress line per stage (not a terminal), then the Table I row.
   EXPECT_NE(r.out.find("[13/13] check"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("Hnbr"), std::string::npos) << r.out;
@@ -181,6 +191,10 @@ TEST_F(MeshCli, SameBytesAtOneAndTwoThreads) {
   // centroids: the two differ by the warp of the quads only.
   EXPECT_NEAR(o["hvol"].get<double>(), rc.hvol, 0.5);
   EXPECT_NEAR(j1["check"]["volume"].get<double>(), rc.volume, 1e-9 * rc.volume);
+  // Prisms, pyramids, tets and merged slivers too: T' regrouped exactly.
+  EXPECT_LE(j1["check"]["partition"]["relative_difference"].get<double>(), 1e-12);
+  EXPECT_NEAR(j1["check"]["partition"]["volume_as_tets"].get<double>(), j1["tprime"]["volume"].get<double>(),
+              1e-12 * j1["tprime"]["volume"].get<double>());
 }
 
 TEST_F(MeshCli, ErrorsAreOneLine) {

@@ -52,4 +52,9 @@ struct FaceRecord {
 void check_faces(const CellIndex& cells, const std::vector<std::uint8_t>& bad_cell, Tallies& tallies,
                  MeshCheckResult& result);
 
+/// The partition pass against the reference tets: UncoveredTet, UntiledCell, PartitionVolume;
+/// fills result.partition and describes its first violations itself.
+void check_partition(const CellIndex& cells, const std::vector<std::uint8_t>& bad_cell, const TetMesh& ref,
+                     double tolerance, Tallies& tallies, MeshCheckResult& result);
+
 }  // namespace hexflow::kernels::detail

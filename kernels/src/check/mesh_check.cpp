@@ -42,7 +42,8 @@ const char* violation_name(Violation v) {
   static constexpr std::array<const char*, kNumViolations> names = {
       "malformed cell",   "non-positive cell", "inverted corner", "face on more than two cells",
       "mismatched face",  "quad half reused",  "edge on a quad diagonal", "quads in partial contact",
-      "open boundary",    "volume mismatch"};
+      "open boundary",    "volume mismatch", "reference tet not in exactly one cell",
+      "cell not tiled by reference tets", "partition volume mismatch"};
   return names[static_cast<std::size_t>(v)];
 }
 
@@ -123,6 +124,7 @@ MeshCheckResult check_hexdom(const HexDomMesh& mesh, const MeshCheckParams& para
   result.unreferenced_vertices = count_unreferenced_vertices(mesh);
   check_volumes(cells, bad, tallies, result);
   detail::check_faces(cells, bad, tallies, result);
+  if (params.reference_tets) detail::check_partition(cells, bad, *params.reference_tets, params.partition_tolerance, tallies, result);
   if (params.reference_volume) {
     const double ref = *params.reference_volume;
     const double rel = std::abs(result.volume - ref) / std::max(std::abs(ref), 1e-300);

@@ -11,6 +11,9 @@ namespace hexflow::graph {
 struct CheckOptions {
   std::filesystem::path reference;  ///< empty: no volume comparison
   double volume_tolerance = 0.05;   ///< relative; the border is within epsilon h of the input
+  /// The tet mesh the cells were recombined from (`hexflow mesh --dump DIR` writes DIR/tprime.mesh):
+  /// check that the cells partition it. Empty: no partition check.
+  std::filesystem::path tets;
 };
 
 struct CheckRun {

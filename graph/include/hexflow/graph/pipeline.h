@@ -47,7 +47,9 @@ struct PipelineOptions {
   std::filesystem::path output;    ///< written by the Output node (by extension); empty: none
   std::filesystem::path dump_dir;  ///< every intermediate when not empty
   bool force = false;              ///< overwrite existing output / dump files
-  /// The output's volume against T' (relative). Warped quads (on the boundary, and against two
+  /// The output's own volume against T' (relative): a guard on the cells' geometry in the file.
+  /// The exact test is the partition check (every tet of T' in exactly one cell, each cell tiled
+  /// by its tets: the cells as unions of tets have T's volume to 1e-9). Warped quads (on the boundary, and against two
   /// triangles inside) are measured by their centroid fans, not by T's triangles: the output
   /// comes out below T' by up to 0.41% on the shared datasets (bone, grayloc), 0.02-0.13% on
   /// the catalog; 2% leaves room for pyramid-heavy parts without hiding a missing cell.
@@ -69,7 +71,7 @@ struct PipelineResult {
   kernels::TPrimeResult tprime;
   std::size_t candidates = 0, selected = 0;
   kernels::RecombineResult recombined;
-  kernels::MeshCheckResult check;    ///< of the output mesh (against T's volume)
+  kernels::MeshCheckResult check;    ///< of the output mesh (against T' as a partition of its tets)
   double tprime_volume = 0;
   double input_avg_edge = 0;
   std::size_t peak_memory_bytes = 0; ///< the process's peak resident set at the end (getrusage)

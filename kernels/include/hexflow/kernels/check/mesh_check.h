@@ -1,7 +1,8 @@
 /// Validation of a hex-dominant mesh (`hexflow check`, and `hexflow mesh` on its own output):
 /// every cell positive, the cells conforming (a quad face against two triangles being the one
 /// tolerated non-conformity), none of the configurations forbidden by the compatibility rules
-/// (algorithms.md 9.2), a closed boundary, and the total volume against a reference.
+/// (algorithms.md 9.2), a closed boundary, the total volume against a reference, and, given the
+/// tet mesh the cells came from, that they partition it exactly.
 #pragma once
 #include <array>
 #include <cstddef>
@@ -24,13 +25,33 @@ enum class Violation : std::uint8_t {
   CrossedQuads,      ///< quads of two cells share 3 vertices, or 2 opposite in one (rules 3, 4)
   OpenBoundary,      ///< a boundary edge not used exactly once in each direction
   VolumeMismatch,    ///< total volume differs from the reference by more than the tolerance
+  // Against the tet mesh the cells were recombined from (MeshCheckParams::reference_tets):
+  UncoveredTet,      ///< a reference tet in no cell, or in two cells without being the flat
+                     ///< tet between their shared quad's two triangulations
+  UntiledCell,       ///< a cell not tiled by its reference tets (or with a vertex not among theirs)
+  PartitionVolume,   ///< the cells' volume as their tets differs from the reference's
 };
-inline constexpr std::size_t kNumViolations = 10;
+inline constexpr std::size_t kNumViolations = 13;
 const char* violation_name(Violation v);
 
 struct MeshCheckParams {
   std::optional<double> reference_volume;  ///< compare the total volume with it when set
   double volume_tolerance = 0.05;          ///< relative
+  /// The tet mesh the cells were recombined from (T'), vertices matched by exact coordinates.
+  /// When set, the check also proves that the cells partition it: every tet lies in exactly one
+  /// cell (its four vertices among the cell's corners), and the tets of each cell tile it (the
+  /// facets they do not share pair up into the cell's faces). Then the cells, each taken as the
+  /// union of its tets, have exactly T's volume; `partition_tolerance` bounds the rounding.
+  const TetMesh* reference_tets = nullptr;
+  double partition_tolerance = 1e-9;  ///< relative
+};
+
+/// The cells as a partition of the reference tets (when MeshCheckParams::reference_tets is set).
+struct PartitionSummary {
+  std::size_t tets = 0;              ///< reference tets
+  std::size_t shared_slivers = 0;    ///< flat tets on a quad shared by two cells (given to one)
+  double tet_volume = 0;             ///< of the reference tets
+  double partition_volume = 0;       ///< sum over the cells of their tets' volumes
 };
 
 /// A violation kind: how many, and the first one in a fixed order (thread-count independent).
@@ -47,6 +68,7 @@ struct MeshCheckResult {
   std::size_t quad_triangle_pairs = 0; ///< tolerated: a quad against two triangles
   std::size_t boundary_triangles = 0, boundary_quads = 0;
   std::array<ViolationSummary, kNumViolations> violations{};
+  std::optional<PartitionSummary> partition;
 
   bool ok() const;
   std::size_t violation_count() const;
