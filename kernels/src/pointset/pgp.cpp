@@ -9,6 +9,7 @@
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/kernels/sparse/csr_assembly.h"
 #include "hexflow/kernels/sparse/pcg.h"
 
@@ -25,11 +26,12 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 // occurs twice: d -> r is a permutation and distinct edges have distinct other ends).
 class ConnectionSource final : public TripletSource {
  public:
-  ConnectionSource(const MeshEdges& e, const EdgeTransport& t) : e_(e), t_(t) {}
+  ConnectionSource(const MeshEdges& e, const EdgeTransport& t, const std::vector<index_t>& slot)
+      : e_(e), t_(t), slot_(slot) {}
   std::size_t num_items() const override { return e_.edges.size(); }
   std::size_t count(std::size_t) const override { return 6; }
   void emit(std::size_t e, std::span<Triplet> out) const override {
-    const auto [i, j] = e_.edges[e];
+    const index_t i = slot_[e_.edges[e][0]], j = slot_[e_.edges[e][1]];
     const CubeRotation r = t_.rotation[e];
     for (unsigned d = 0; d < 3; ++d) {
       const index_t p = 3 * i + d, q = 3 * j + r.perm()[d];
@@ -42,7 +44,25 @@ class ConnectionSource final : public TripletSource {
  private:
   const MeshEdges& e_;
   const EdgeTransport& t_;
+  const std::vector<index_t>& slot_;
 };
+
+// The unknowns' vertex order: Morton order of the positions (ties by id). The solver's cost is
+// the neighbour reads of its products; in the mesh's order (TetGen's insertion order) they miss
+// the cache, along a space-filling curve they mostly hit.
+std::vector<index_t> vertex_slots(std::span<const Vec3> points) {
+  const MortonCoder code(bounding_box(points));
+  std::vector<std::uint64_t> key(points.size());
+  oneapi::tbb::parallel_for(Range(0, points.size(), kGrainCheap), [&](const Range& rr) {
+    for (std::size_t v = rr.begin(); v != rr.end(); ++v) key[v] = code(points[v]);
+  });
+  const std::vector<index_t> order = order_by_key(key);
+  std::vector<index_t> slot(points.size());
+  oneapi::tbb::parallel_for(Range(0, points.size(), kGrainCheap), [&](const Range& rr) {
+    for (std::size_t s = rr.begin(); s != rr.end(); ++s) slot[order[s]] = static_cast<index_t>(s);
+  });
+  return slot;
+}
 
 // W of one CSR entry: [[c, s1 sn], [s2 sn, s c]].
 struct Coupling {
@@ -121,8 +141,9 @@ std::vector<std::uint8_t> boundary_locks(std::span<const Vec3> points, const Mes
   return locked;
 }
 
-// Connected components of the (vertex, axis) graph that hold no lock get their smallest node
-// locked, so that the system is definite (a dimension may never meet a normal in a component).
+// Connected components of the (vertex, axis) graph that hold no lock get their smallest node (in
+// the unknowns' numbering) locked, so that the system is definite (a dimension may never meet a
+// normal in a component).
 std::size_t lock_free_components(const CsrMatrix& m, std::vector<std::uint8_t>& locked) {
   std::vector<index_t> parent(m.rows);
   std::iota(parent.begin(), parent.end(), index_t{0});
@@ -174,10 +195,19 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
     if (!transport.gradient[e].allFinite())
       throw GeometryError("PGP: the parameter change along edge " + std::to_string(e) + " is not finite");
 
-  const CsrMatrix m = assemble_csr(n, n, ConnectionSource(edges, transport));
+  // Unknown p = 3 slot[v] + d for vertex v and axis d.
+  const std::vector<index_t> slot = vertex_slots(points);
+  const CsrMatrix m = assemble_csr(n, n, ConnectionSource(edges, transport, slot));
   HEXFLOW_ASSERT(m.nnz() == 6 * edges.edges.size());  // no (p, q) pair merged
   const std::vector<Coupling> w = couplings(m, transport);
-  std::vector<std::uint8_t> locked = boundary_locks(points, tris, frames, params.boundary_cos);
+  std::vector<std::uint8_t> locked(n, 0);
+  {
+    const std::vector<std::uint8_t> by_vertex = boundary_locks(points, tris, frames, params.boundary_cos);
+    oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& rr) {
+      for (std::size_t v = rr.begin(); v != rr.end(); ++v)
+        for (std::size_t d = 0; d < 3; ++d) locked[3 * std::size_t{slot[v]} + d] = by_vertex[3 * v + d];
+    });
+  }
   result.locked_unknowns = deterministic_sum(locked.size(), std::size_t{0}, [&](std::size_t p) { return std::size_t{locked[p]}; });
   result.component_locks = lock_free_components(m, locked);
 
@@ -216,7 +246,7 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
   oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& rr) {
     for (std::size_t v = rr.begin(); v != rr.end(); ++v)
       for (int d = 0; d < 3; ++d) {
-        const std::size_t p = 3 * v + static_cast<std::size_t>(d);
+        const std::size_t p = 3 * std::size_t{slot[v]} + static_cast<std::size_t>(d);
         const double a = z[2 * p], b = z[2 * p + 1];
         if (a * a + b * b < 1e-6) weak[v] = 1;
         result.u[v][d] = locked[p] ? 0.0 : std::atan2(b, a) / kTwoPi;
