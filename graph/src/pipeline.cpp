@@ -269,6 +269,9 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
       cp.reference_volume = out.tprime_volume;
       cp.volume_tolerance = options.check_volume_tolerance;
       cp.reference_tets = &out.tprime.mesh;  // the exact test: the cells regroup T's tets
+      // The cells' boundary is the remeshed border (any Steiner point of T' lies on it).
+      cp.boundary = kernels::MeshCheckParams::BoundaryDistance{out.remesh.after.dist1, out.remesh.after.dist2,
+                                                               out.remesh.epsilon};
       out.check = kernels::check_hexdom(out.recombined.mesh, cp);
     });
     return CheckedMsg{};

@@ -29,6 +29,16 @@ class CheckCli : public ::testing::Test {
                          v(x + 1, 1, 1), v(x, 1, 1)});
     return m;
   }
+  // The two cubes' Kuhn tets (six around each cube's 0-6 diagonal): the T' of two_cubes().
+  TetMesh kuhn_tets() const {
+    TetMesh t;
+    t.points = two_cubes().points;
+    for (const Hex& h : two_cubes().hexes) {
+      const int kuhn[6][4] = {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}};
+      for (const auto& k : kuhn) t.tets.push_back({h[k[0]], h[k[1]], h[k[2]], h[k[3]]});
+    }
+    return t;
+  }
   std::string write(const std::string& name, const HexDomMesh& m) const {
     io::write_volume(path(name), m, {});
     return path(name);
@@ -55,25 +65,13 @@ TEST_F(CheckCli, ValidMeshPassesWithItsCounts) {
   EXPECT_DOUBLE_EQ(j["volume"].get<double>(), 2.0);
   EXPECT_EQ(j["cells"]["hexahedra"].get<std::size_t>(), 2u);
   // Against a reference of the same volume (a tet mesh of the block, in another format).
-  TetMesh t;
-  t.points = two_cubes().points;
-  // Kuhn tets of each cube.
-  for (const Hex& h : two_cubes().hexes) {
-    const int kuhn[6][4] = {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}};
-    for (const auto& k : kuhn) t.tets.push_back({h[k[0]], h[k[1]], h[k[2]], h[k[3]]});
-  }
-  io::write_volume(path("ref.msh"), to_hexdom(t), {});
+  io::write_volume(path("ref.msh"), to_hexdom(kuhn_tets()), {});
   EXPECT_EQ(test::run_hexflow({"check", mesh, "--ref", path("ref.msh")}).code, 0);
 }
 
 TEST_F(CheckCli, PartitionOfTheTetsItCameFrom) {
   const std::string mesh = write("ok.mesh", two_cubes());
-  TetMesh t;
-  t.points = two_cubes().points;
-  for (const Hex& h : two_cubes().hexes) {
-    const int kuhn[6][4] = {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}};
-    for (const auto& k : kuhn) t.tets.push_back({h[k[0]], h[k[1]], h[k[2]], h[k[3]]});
-  }
+  TetMesh t = kuhn_tets();
   io::write_volume(path("tprime.mesh"), to_hexdom(t), {});
   const test::CliRun r = test::run_hexflow({"check", mesh, "--tets", path("tprime.mesh"), "--report", path("p.json")});
   ASSERT_EQ(r.code, 0) << r.err;

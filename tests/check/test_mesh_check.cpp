@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <oneapi/tbb/global_control.h>
 
+#include <cmath>
 #include <map>
 #include <random>
 #include <vector>
@@ -154,6 +155,22 @@ TEST(MeshCheck, VolumeAgainstTheReference) {
   EXPECT_EQ(r.violation_count(), 1u);
   EXPECT_EQ(r.violations[static_cast<std::size_t>(kernels::Violation::VolumeMismatch)].count, 1u);
   EXPECT_NE(r.summary().find("volume mismatch"), std::string::npos) << r.summary();
+}
+
+TEST(MeshCheck, BoundaryDistanceAgainstEpsilon) {
+  const HexDomMesh m = test::make_mixed_grid(2, [](int, int, int) { return CubeFill::Hex; });
+  kernels::MeshCheckParams p;
+  p.boundary = kernels::MeshCheckParams::BoundaryDistance{0.01, 0.02, 0.02};  // on the bound: ok
+  expect_ok(check_hexdom(m, p));
+  for (const auto& b : {kernels::MeshCheckParams::BoundaryDistance{0.03, 0.01, 0.02},
+                        kernels::MeshCheckParams::BoundaryDistance{0.01, 0.05, 0.02},
+                        kernels::MeshCheckParams::BoundaryDistance{std::nan(""), 0.0, 0.02}}) {
+    p.boundary = b;
+    const auto r = check_hexdom(m, p);
+    EXPECT_EQ(r.violation_count(), 1u) << r.summary();
+    EXPECT_EQ(r.violations[static_cast<std::size_t>(kernels::Violation::BoundaryDistance)].count, 1u);
+    EXPECT_NE(r.summary().find("above epsilon"), std::string::npos) << r.summary();
+  }
 }
 
 }  // namespace

@@ -43,7 +43,7 @@ const char* violation_name(Violation v) {
       "malformed cell",   "non-positive cell", "inverted corner", "face on more than two cells",
       "mismatched face",  "quad half reused",  "edge on a quad diagonal", "quads in partial contact",
       "open boundary",    "volume mismatch", "reference tet not in exactly one cell",
-      "cell not tiled by reference tets", "partition volume mismatch"};
+      "cell not tiled by reference tets", "partition volume mismatch", "boundary farther than epsilon"};
   return names[static_cast<std::size_t>(v)];
 }
 
@@ -133,6 +133,16 @@ MeshCheckResult check_hexdom(const HexDomMesh& mesh, const MeshCheckParams& para
       result.violations[static_cast<std::size_t>(Violation::VolumeMismatch)].first =
           "volume " + std::to_string(result.volume) + " against " + std::to_string(ref) + " (relative difference " +
           std::to_string(rel) + ", tolerance " + std::to_string(params.volume_tolerance) + ")";
+    }
+  }
+  if (params.boundary) {
+    const auto& b = *params.boundary;
+    if (!(b.to_input <= b.epsilon && b.from_input <= b.epsilon)) {
+      detail::tally(tallies, Violation::BoundaryDistance).hit(0);
+      result.violations[static_cast<std::size_t>(Violation::BoundaryDistance)].first =
+          "the boundary is " + std::to_string(b.to_input) + " from the input's, the input's " +
+          std::to_string(b.from_input) + " from it (Hausdorff), above epsilon " + std::to_string(b.epsilon) +
+          " (a larger --epsilon or a smaller --size meets it)";
     }
   }
   // Cell-level firsts are described from their keys; the face pass described its own.

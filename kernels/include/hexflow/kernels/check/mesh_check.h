@@ -30,8 +30,9 @@ enum class Violation : std::uint8_t {
                      ///< tet between their shared quad's two triangulations
   UntiledCell,       ///< a cell not tiled by its reference tets (or with a vertex not among theirs)
   PartitionVolume,   ///< the cells' volume as their tets differs from the reference's
+  BoundaryDistance,  ///< the boundary is farther than epsilon from the input's (MeshCheckParams::boundary)
 };
-inline constexpr std::size_t kNumViolations = 13;
+inline constexpr std::size_t kNumViolations = 14;
 const char* violation_name(Violation v);
 
 struct MeshCheckParams {
@@ -44,6 +45,12 @@ struct MeshCheckParams {
   /// union of its tets, have exactly T's volume; `partition_tolerance` bounds the rounding.
   const TetMesh* reference_tets = nullptr;
   double partition_tolerance = 1e-9;  ///< relative
+  /// The two-sided Hausdorff distance between the mesh's boundary and the input's, as measured by
+  /// the refinement (which built the boundary), and the bound it must meet.
+  struct BoundaryDistance {
+    double to_input = 0, from_input = 0, epsilon = 0;
+  };
+  std::optional<BoundaryDistance> boundary;
 };
 
 /// The cells as a partition of the reference tets (when MeshCheckParams::reference_tets is set).
