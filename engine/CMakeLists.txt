@@ -12,8 +12,10 @@ add_library(hexflow_engine
   src/surface_flips.cpp
   src/cell_tables.cpp
   src/hexdom_mesh.cpp
+  src/hexdom_boundary.cpp
   src/mesh_edges.cpp
   src/spatial_order.cpp
+  src/surface_samples.cpp
   src/aabb_tree.cpp
   src/aabb_queries.cpp
   src/self_intersection.cpp

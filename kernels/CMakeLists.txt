@@ -19,6 +19,7 @@ add_library(hexflow_kernels
   src/check/face_matching.cpp
   src/check/mesh_check.cpp
   src/check/partition_check.cpp
+  src/check/surface_distance.cpp
 )
 add_library(hexflow::kernels ALIAS hexflow_kernels)
 target_include_directories(hexflow_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -16,5 +16,5 @@ hexflow="$root/build/bin/hexflow"
 "$hexflow" gen engine_block -o "$out/model.mesh" --tets 20000 --force
 "$hexflow" info "$out/model.mesh"
 "$hexflow" mesh "$out/model.mesh" -o "$out/hexdom.mesh" --report "$out/report.json" --dump "$out/stages" --force
-"$hexflow" check "$out/hexdom.mesh" --ref "$out/model.mesh"
+"$hexflow" check "$out/hexdom.mesh" --ref "$out/model.mesh" --tets "$out/stages/tprime.mesh"
 echo "results in $out: hexdom.mesh (open it in Gmsh or convert it to .vtu with 'hexflow convert'), report.json, stages/"

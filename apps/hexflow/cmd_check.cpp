@@ -16,6 +16,8 @@ namespace {
 struct CheckArgs {
   std::string mesh, ref, tets, report;
   double volume_tolerance = 0.05;
+  double epsilon = 0.2, size = 0;
+  bool enforce_distance = false;
   bool force = false;
 };
 
@@ -24,6 +26,9 @@ int check(const CheckArgs& a, Streams io) {
   graph::CheckOptions o;
   o.reference = a.ref;
   o.tets = a.tets;
+  o.epsilon = a.epsilon;
+  o.size = a.size;
+  o.enforce_distance = a.enforce_distance;
   o.volume_tolerance = a.volume_tolerance;
   const graph::CheckRun run = graph::check_mesh_file(a.mesh, o);
   const auto& r = run.result;
@@ -45,6 +50,13 @@ int check(const CheckArgs& a, Streams io) {
                           a.volume_tolerance);
   else
     io.out << fmt::format("volume: {:.10g}\n", r.volume);
+  if (run.distances)
+    io.out << fmt::format("boundary ({}): {:.6g} from the reference's, the reference's {:.6g} from it (Hausdorff, {} + "
+                          "{} samples); bound {:.6g}{}\n",
+                          run.boundary_of_tets ? "as the tets' border" : "quads fanned from their centroids",
+                          run.distances->to_reference, run.distances->from_reference, run.distances->samples,
+                          run.distances->reference_samples, run.max_distance,
+                          run.distance_enforced ? "" : " (not enforced: give --tets or --epsilon)");
   if (r.partition) {
     const auto& q = *r.partition;
     io.out << fmt::format("partition: {} reference tets ({} flat on a shared quad); volume as tets {:.10g} against "
@@ -81,6 +93,16 @@ Action add_check_command(CLI::App& app, CommonOptions& common, Streams io) {
                   "Relative volume difference allowed against --ref (default 0.05: the output's boundary "
                   "approximates the input's within epsilon x the size, which moves the volume at coarse sizes)")
       ->check(number_in(0.0, 1.0));
+  cmd->add_option("--epsilon", a->epsilon,
+                  "With --ref: the boundary and the reference's must lie within epsilon x size of each other "
+                  "(default 0.2, as hexflow mesh; enforced when given, or with --tets, where the boundary "
+                  "measured is T's border)")
+      ->check(number_in(1e-6, 10.0))
+      ->each([a](const std::string&) { a->enforce_distance = true; });
+  cmd->add_option("--size", a->size,
+                  "With --ref: the size epsilon multiplies (default: the reference's average edge length, hexflow "
+                  "mesh's default size for a tet-mesh input)")
+      ->check(number_in(1e-300, 1e300));
   cmd->add_option("--report", a->report, "Write the counts and violations as JSON");
   cmd->add_flag("--force", a->force, "Overwrite the report if it exists");
   add_threads_option(*cmd, common);

@@ -117,6 +117,15 @@ nlohmann::json check_json(const graph::CheckRun& run) {
                 {"tetrahedra", c[static_cast<std::size_t>(CellType::Tet)]}};
   j["vertices"] = run.result.vertices;
   j["reference_volume"] = run.reference_volume ? nlohmann::json(*run.reference_volume) : nlohmann::json(nullptr);
+  j["boundary_distance"] = nullptr;
+  if (run.distances)
+    j["boundary_distance"] = {{"to_reference", run.distances->to_reference},
+                              {"from_reference", run.distances->from_reference},
+                              {"bound", run.max_distance},
+                              {"measured_on", run.boundary_of_tets ? "tets" : "cells"},
+                              {"enforced", run.distance_enforced},
+                              {"samples", run.distances->samples},
+                              {"reference_samples", run.distances->reference_samples}};
   j["seconds"] = run.seconds;
   return j;
 }

@@ -1,25 +1,33 @@
 #include "hexflow/graph/check_stage.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "hexflow/engine/errors.h"
+#include "hexflow/engine/hexdom_boundary.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/surface_mesh.h"
 
 namespace hexflow::graph {
 
-double reference_volume(const std::filesystem::path& path) {
+Reference read_reference(const std::filesystem::path& path) {
+  Reference ref;
   if (io::is_surface_format(io::format_from_path(path))) {
-    const TriSurface s = io::read_surface(path);
-    const SurfaceCheck c = check_surface(s);
+    ref.boundary = io::read_surface(path);
+    const SurfaceCheck c = check_surface(ref.boundary);
     if (!c.is_closed_solid_boundary())
       throw InputError(path.string(), {}, "the reference surface is not closed, manifold and oriented: it encloses "
                                            "no volume to compare with");
-    return c.signed_volume;
+    ref.volume = c.signed_volume;
+    ref.average_edge = hexflow::average_edge_length(ref.boundary);
+    return ref;
   }
   const io::VolumeFile f = io::read_volume(path);
   if (f.mesh.num_cells() == 0) throw InputError(path.string(), {}, "the reference mesh has no cells");
-  return census_cell_volumes(f.mesh).total_volume;
+  ref.volume = census_cell_volumes(f.mesh).total_volume;
+  ref.boundary = hexdom_boundary_surface(f.mesh);
+  ref.average_edge = hexflow::average_edge_length(f.mesh);
+  return ref;
 }
 
 CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& options) {
@@ -29,7 +37,6 @@ CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& 
   CheckRun run;
   kernels::MeshCheckParams p;
   p.volume_tolerance = options.volume_tolerance;
-  if (!options.reference.empty()) p.reference_volume = run.reference_volume = reference_volume(options.reference);
   TetMesh tets;
   if (!options.tets.empty()) {
     const io::VolumeFile t = io::read_volume(options.tets);
@@ -37,6 +44,24 @@ CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& 
       throw InputError(options.tets.string(), {}, "the partition reference must be a tet mesh (with tets only)");
     tets = to_tet_mesh(t.mesh);
     p.reference_tets = &tets;
+  }
+  if (!options.reference.empty()) {
+    const Reference ref = read_reference(options.reference);
+    p.reference_volume = run.reference_volume = ref.volume;
+    const double h = options.size > 0 ? options.size : ref.average_edge;
+    run.max_distance = options.epsilon * h;
+    if (!(run.max_distance > 0) || !std::isfinite(run.max_distance))
+      throw InputError(options.reference.string(), {}, "no positive distance bound from epsilon x size");
+    // With T' the cells are measured as the unions of their tets (the partition check proves
+    // they are): T's border triangles, the surface the refinement bounded. Without it the
+    // quads are fanned from their centroids, and their warp adds to the distance.
+    run.boundary_of_tets = !options.tets.empty();
+    const TriSurface boundary = run.boundary_of_tets ? hexdom_boundary_surface(to_hexdom(tets)) : hexdom_boundary_surface(f.mesh);
+    run.distances = kernels::surface_distances(boundary, ref.boundary, run.max_distance);
+    run.distance_enforced = options.enforce_distance || run.boundary_of_tets;
+    if (run.distance_enforced)
+      p.boundary = kernels::MeshCheckParams::BoundaryDistance{run.distances->to_reference,
+                                                              run.distances->from_reference, run.max_distance};
   }
   run.result = kernels::check_hexdom(f.mesh, p);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -66,7 +66,15 @@ TEST_F(CheckCli, ValidMeshPassesWithItsCounts) {
   EXPECT_EQ(j["cells"]["hexahedra"].get<std::size_t>(), 2u);
   // Against a reference of the same volume (a tet mesh of the block, in another format).
   io::write_volume(path("ref.msh"), to_hexdom(kuhn_tets()), {});
-  EXPECT_EQ(test::run_hexflow({"check", mesh, "--ref", path("ref.msh")}).code, 0);
+  const test::CliRun withref = test::run_hexflow({"check", mesh, "--ref", path("ref.msh"), "--report", path("r.json")});
+  EXPECT_EQ(withref.code, 0) << withref.err;
+  EXPECT_NE(withref.out.find("boundary (quads fanned from their centroids): "),
+            std::string::npos)
+      << withref.out;
+  const auto jr = nlohmann::json::parse(test::read_file(path("r.json")));
+  EXPECT_LT(jr["boundary_distance"]["to_reference"].get<double>(), 1e-12);
+  EXPECT_LT(jr["boundary_distance"]["from_reference"].get<double>(), 1e-12);
+  EXPECT_EQ(jr["boundary_distance"]["measured_on"].get<std::string>(), "cells");
 }
 
 TEST_F(CheckCli, PartitionOfTheTetsItCameFrom) {
@@ -105,8 +113,16 @@ TEST_F(CheckCli, DamagedMeshesFailWithOneLine) {
   const std::string ref = write("big.mesh", big);
   expect_failure_line(test::run_hexflow({"check", write("small.mesh", two_cubes()), "--ref", ref}), "small.mesh",
                       "volume mismatch");
-  // A loose tolerance accepts it.
-  EXPECT_EQ(test::run_hexflow({"check", path("small.mesh"), "--ref", ref, "--volume-tolerance", "0.6"}).code, 0);
+  // Its boundary is 2 away from the reference's far end: measured always, enforced when an
+  // epsilon is given (x the reference's mean edge, 1.6).
+  const test::CliRun loose = test::run_hexflow({"check", path("small.mesh"), "--ref", ref, "--volume-tolerance", "0.6"});
+  EXPECT_EQ(loose.code, 0) << loose.err;
+  EXPECT_NE(loose.out.find("not enforced"), std::string::npos) << loose.out;
+  EXPECT_EQ(test::run_hexflow({"check", path("small.mesh"), "--ref", ref, "--volume-tolerance", "0.6", "--epsilon", "2"}).code,
+            0);
+  expect_failure_line(
+      test::run_hexflow({"check", path("small.mesh"), "--ref", ref, "--volume-tolerance", "0.6", "--epsilon", "0.2"}),
+      "small.mesh", "boundary farther than epsilon");
 }
 
 TEST_F(CheckCli, BadFilesAndOptions) {

@@ -8,7 +8,7 @@
 #include <unordered_set>
 
 #include "hexflow/engine/parallel.h"
-#include "surface_samples.h"
+#include "hexflow/engine/surface_samples.h"
 
 namespace hexflow::kernels::detail {
 

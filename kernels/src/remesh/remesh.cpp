@@ -22,7 +22,7 @@
 #include "restricted_delaunay.h"
 #include "solid_classifier.h"
 #include "spacing_grid.h"
-#include "surface_samples.h"
+#include "hexflow/engine/surface_samples.h"
 
 namespace hexflow::kernels {
 
@@ -60,7 +60,7 @@ double max_of(const std::vector<double>& v) {
 double border_to_surface(const std::vector<Vec3>& seeds, const std::vector<Tri>& tris, const SolidClassifier& solid,
                          double spacing) {
   if (tris.empty()) return 0;
-  return max_of(distances(detail::sample_triangles(seeds, tris, spacing), solid.tree()));
+  return max_of(distances(sample_triangles(seeds, tris, spacing), solid.tree()));
 }
 
 HausdorffDistances relative(double d1, double d2, double diagonal) {
@@ -207,7 +207,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     res.on_boundary.push_back(1);
   };
 
-  const std::vector<Vec3> samples = detail::sample_triangles(in.boundary.points, in.boundary.tris, res.epsilon);
+  const std::vector<Vec3> samples = sample_triangles(in.boundary.points, in.boundary.tris, res.epsilon);
   res.samples = samples.size();
   const double batch = params.batch_spacing * res.h;
   int refine_rounds = 0, repair_rounds = 0;

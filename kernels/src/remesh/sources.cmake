@@ -1,7 +1,6 @@
 # Sources of the boundary remeshing and T' kernels (owned by kernels/src/remesh).
 set(HEXFLOW_REMESH_SOURCES
   src/remesh/solid_classifier.cpp
-  src/remesh/surface_samples.cpp
   src/remesh/restricted_delaunay.cpp
   src/remesh/refinement_distances.cpp
   src/remesh/remesh.cpp

@@ -1,11 +1,12 @@
-/// detail: points on triangles at a given spacing (the sample set E of Algorithm 1).
+/// Points on triangles at a given spacing: the sample set E of the refinement (Algorithm 1) and
+/// of the mesh check's boundary distances.
 #pragma once
 #include <span>
 #include <vector>
 
 #include "hexflow/engine/geometry.h"
 
-namespace hexflow::kernels::detail {
+namespace hexflow {
 
 /// Per triangle, the barycentric grid with n = ceil(longest edge / spacing) subdivisions, so
 /// that neighbouring samples are at most `spacing` apart; the corners are emitted once per
@@ -20,4 +21,4 @@ struct OwnedSamples {
 };
 OwnedSamples sample_triangle_interiors(std::span<const Vec3> points, std::span<const Tri> tris, double spacing);
 
-}  // namespace hexflow::kernels::detail
+}  // namespace hexflow

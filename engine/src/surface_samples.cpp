@@ -1,4 +1,4 @@
-#include "surface_samples.h"
+#include "hexflow/engine/surface_samples.h"
 
 #include <oneapi/tbb/parallel_for.h>
 
@@ -7,7 +7,7 @@
 
 #include "hexflow/engine/errors.h"
 
-namespace hexflow::kernels::detail {
+namespace hexflow {
 
 namespace {
 std::size_t subdivisions(const Vec3& a, const Vec3& b, const Vec3& c, double spacing) {
@@ -83,4 +83,4 @@ OwnedSamples sample_triangle_interiors(std::span<const Vec3> points, std::span<c
   return s;
 }
 
-}  // namespace hexflow::kernels::detail
+}  // namespace hexflow
