@@ -48,10 +48,15 @@ double cell_volume(CellType type, std::span<const Vec3> points, std::span<const 
       add(points[verts[f.v[0]]], points[verts[f.v[1]]], points[verts[f.v[2]]]);
       continue;
     }
-    Vec3 c = Vec3::Zero();
-    for (int k = 0; k < 4; ++k) c += points[verts[f.v[k]]];
-    c /= 4.0;
-    for (int k = 0; k < 4; ++k) add(c, points[verts[f.v[k]]], points[verts[f.v[(k + 1) % 4]]]);
+    // The fan's four tets share the apex c, and the sum over a closed polygon of
+    // (v_k - o) x (v_k+1 - o) is twice its vector area, (v2 - v0) x (v3 - v1) for a quad: one
+    // triple product instead of four (the matcher validates millions of candidate cells).
+    const Vec3& a = points[verts[f.v[0]]];
+    const Vec3& b = points[verts[f.v[1]]];
+    const Vec3& c = points[verts[f.v[2]]];
+    const Vec3& d = points[verts[f.v[3]]];
+    const Vec3 m = 0.25 * ((a - o) + (b - o) + (c - o) + (d - o));
+    six_v += m.dot((c - a).cross(d - b));
   }
   return six_v / 6.0;
 }

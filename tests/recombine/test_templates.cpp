@@ -66,6 +66,34 @@ TEST(RecombineTemplates, TemplateStructure) {
   }
 }
 
+TEST(RecombineTemplates, RootOrbits) {
+  for (CellType type : {CellType::Hex, CellType::Prism, CellType::Pyramid})
+    for (const auto& t : templates(type)) {
+      ASSERT_EQ(t.root_orbit.size(), t.rep.tets.size()) << t.name;
+      EXPECT_EQ(t.root_orbit[0], 1) << t.name;
+      // A relabelling that keeps the tet set keeps adjacency: orbit nodes have the root's degree
+      // and are regular like it.
+      auto degree = [&](std::size_t i) {
+        std::size_t d = 0;
+        for (const auto& s : t.steps) d += (s.from == i || s.to == i) ? 1 : 0;
+        return d;
+      };
+      for (std::size_t i = 0; i < t.rep.tets.size(); ++i)
+        if (t.root_orbit[i]) {
+          EXPECT_EQ(degree(i), degree(0)) << t.name << " node " << i;
+          EXPECT_FALSE(t.flat[i]) << t.name << " node " << i;
+        }
+    }
+  // The 5-tet hex's central tet and the prism's middle tet are unique; the pyramid's two tets
+  // are mirror images (through the plane of the base diagonal).
+  const auto& h0 = templates(CellType::Hex)[0].root_orbit;
+  EXPECT_EQ(std::count(h0.begin(), h0.end(), 1), 1);
+  const auto& p0 = templates(CellType::Prism)[0].root_orbit;
+  EXPECT_EQ(std::count(p0.begin(), p0.end(), 1), 1);
+  const auto& y0 = templates(CellType::Pyramid)[0].root_orbit;
+  EXPECT_EQ(std::count(y0.begin(), y0.end(), 1), 2);
+}
+
 TEST(RecombineTemplates, PrismAndPyramid) {
   const auto prisms = kernels::enumerate_decompositions(CellType::Prism);
   EXPECT_EQ(prisms.size(), 6u);

@@ -112,6 +112,8 @@ struct Matcher {
         if (b == kInvalid) { ok = false; break; }
         if (s.tree) {
           if (std::find(node.begin(), node.begin() + s.to, b) != node.begin() + s.to) { ok = false; break; }
+          // Canonical root: the primitive is found from its smallest tet in a root role.
+          if (tp.root_orbit[s.to] && b < root) { ok = false; break; }
           if (phi[s.apex] == kInvalid) {
             // Injectivity: a new label must reach a vertex not yet in the image of phi.
             if (std::find(phi.begin(), phi.end(), apex) != phi.end()) { ok = false; break; }

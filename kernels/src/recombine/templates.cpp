@@ -155,6 +155,27 @@ std::vector<std::uint16_t> sorted_masks(const std::vector<LabelTet>& tets, const
   return m;
 }
 
+// Per node, whether some corner relabelling that maps the decomposition's tet set onto itself
+// takes the root there. Any two labellings of one matched primitive differ by such a
+// relabelling, so the tets in these roles are the same for all of them, and the smallest can
+// be required to be the root: the matcher then finds each primitive from that tet only.
+std::vector<std::uint8_t> root_orbit(CellType type, const std::vector<LabelTet>& tets) {
+  const int nc = cell_info(type).num_vertices;
+  std::array<std::uint8_t, 8> perm{};
+  std::iota(perm.begin(), perm.end(), std::uint8_t{0});
+  std::array<std::uint8_t, 8> id = perm;
+  const std::vector<std::uint16_t> own = sorted_masks(tets, id);
+  std::vector<std::uint8_t> orbit(tets.size(), 0);
+  do {
+    if (sorted_masks(tets, perm) != own) continue;
+    int image = 0;
+    for (std::uint8_t l : tets[0]) image |= 1 << perm[l];
+    for (std::size_t i = 0; i < tets.size(); ++i)
+      if (label_mask(tets[i]) == image) orbit[i] = 1;
+  } while (std::next_permutation(perm.begin(), perm.begin() + nc));
+  return orbit;
+}
+
 // Compiles a class representative into a labelled walk: root = a non-sliver tet of maximum
 // degree (it constrains the most neighbours at once), BFS order, closing arcs after the tree.
 Template compile(CellType type, const Decomposition& rep, const std::vector<bool>& flat) {
@@ -204,6 +225,7 @@ Template compile(CellType type, const Decomposition& rep, const std::vector<bool
   }
   tp.rep.diagonal = rep.diagonal;
   tp.rep.num_slivers = rep.num_slivers;
+  tp.root_orbit = root_orbit(type, tp.rep.tets);
   const auto qf = quad_faces(type);
   for (std::size_t q = 0; q < qf.size(); ++q) {
     const auto& v = qf[q];

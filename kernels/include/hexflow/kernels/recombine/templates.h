@@ -61,6 +61,9 @@ struct Template {
   std::size_t instances = 0; ///< labelled instances in the class
   std::vector<WalkStep> steps;                   ///< BFS tree arcs first, then closing arcs
   std::vector<std::array<QuadHalf, 2>> quads;    ///< per quad face: the nodes owning its halves
+  /// Per node: 1 where a relabelling preserving the tet set can move the root (node 0). The
+  /// matcher requires the root to be the smallest tet in these roles (canonical root).
+  std::vector<std::uint8_t> root_orbit;
 };
 
 /// The template classes of a cell type, ordered by (tet count, instances descending,
