@@ -52,4 +52,13 @@ std::vector<index_t> order_by_key(std::span<const std::uint64_t> key) {
   return order;
 }
 
+std::vector<index_t> rank_by_key(std::span<const std::uint64_t> key) {
+  const std::vector<index_t> order = order_by_key(key);
+  std::vector<index_t> rank(order.size());
+  oneapi::tbb::parallel_for(Range(0, order.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) rank[order[i]] = static_cast<index_t>(i);
+  });
+  return rank;
+}
+
 }  // namespace hexflow

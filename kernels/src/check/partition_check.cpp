@@ -118,8 +118,10 @@ bool tiles(const CellIndex& cells, std::size_t c, const MappedCell& m, const Tet
   const CellType type = cells.type_of(c, index);
   if (own.empty()) return false;
   if (type == CellType::Tet) return own.size() == 1;  // its four vertices are the cell's
-  std::vector<std::array<index_t, 3>> facets;
-  facets.reserve(4 * own.size());
+  // Per-thread scratch: this runs once per cell.
+  thread_local std::vector<std::array<index_t, 3>> facets, free;
+  facets.clear();
+  free.clear();
   for (TetId t : own) {
     const Tet& tv = ref.tets[t];
     if (orient3d(ref.points[tv[0]], ref.points[tv[1]], ref.points[tv[2]], ref.points[tv[3]]) < 0) return false;
@@ -130,7 +132,6 @@ bool tiles(const CellIndex& cells, std::size_t c, const MappedCell& m, const Tet
     }
   }
   std::sort(facets.begin(), facets.end());
-  std::vector<std::array<index_t, 3>> free;
   for (std::size_t i = 0; i < facets.size();) {
     std::size_t j = i;
     while (j < facets.size() && facets[j] == facets[i]) ++j;

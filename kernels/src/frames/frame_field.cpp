@@ -1,11 +1,9 @@
 #include "hexflow/kernels/frames/frame_field.h"
 
 #include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "boundary_frames.h"
 #include "hexflow/engine/errors.h"

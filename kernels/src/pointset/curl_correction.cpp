@@ -77,8 +77,9 @@ class ConstraintMatrix {
                    const std::vector<TriId>& regular, const std::vector<BoundaryRow>& boundary,
                    const EdgeTransport& transport)
       : num_edges_(edges.edges.size()), num_tris_(regular.size()) {
-    number_columns(points, edges);
-    number_rows(points, tris, regular, transport);
+    const MortonCoder code(bounding_box(points));
+    number_columns(code, points, edges);
+    number_rows(code, points, tris, regular, transport);
     boundary_.resize(boundary.size());
     for (std::size_t b = 0; b < boundary.size(); ++b)
       boundary_[b] = {static_cast<EdgeId>(col_of_edge_[boundary[b].edge]), boundary[b].axis};
@@ -127,23 +128,18 @@ class ConstraintMatrix {
   }
 
  private:
-  void number_columns(std::span<const Vec3> points, const MeshEdges& edges) {
-    const MortonCoder code(bounding_box(points));
+  void number_columns(const MortonCoder& code, std::span<const Vec3> points, const MeshEdges& edges) {
     std::vector<std::uint64_t> key(num_edges_);
     oneapi::tbb::parallel_for(Range(0, num_edges_, kGrainCheap), [&](const Range& rr) {
       for (std::size_t e = rr.begin(); e != rr.end(); ++e)
         key[e] = code(0.5 * (points[edges.edges[e][0]] + points[edges.edges[e][1]]));
     });
-    const std::vector<index_t> order = order_by_key(key);
-    col_of_edge_.resize(num_edges_);
-    oneapi::tbb::parallel_for(Range(0, num_edges_, kGrainCheap), [&](const Range& rr) {
-      for (std::size_t c = rr.begin(); c != rr.end(); ++c) col_of_edge_[order[c]] = static_cast<index_t>(c);
-    });
+    col_of_edge_ = rank_by_key(key);
   }
 
-  void number_rows(std::span<const Vec3> points, const MeshTriangles& tris, const std::vector<TriId>& regular,
+  void number_rows(const MortonCoder& code, std::span<const Vec3> points, const MeshTriangles& tris,
+                   const std::vector<TriId>& regular,
                    const EdgeTransport& transport) {
-    const MortonCoder code(bounding_box(points));
     std::vector<std::uint64_t> key(num_tris_);
     oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
       for (std::size_t k = rr.begin(); k != rr.end(); ++k) {

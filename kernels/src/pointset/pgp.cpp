@@ -56,12 +56,7 @@ std::vector<index_t> vertex_slots(std::span<const Vec3> points) {
   oneapi::tbb::parallel_for(Range(0, points.size(), kGrainCheap), [&](const Range& rr) {
     for (std::size_t v = rr.begin(); v != rr.end(); ++v) key[v] = code(points[v]);
   });
-  const std::vector<index_t> order = order_by_key(key);
-  std::vector<index_t> slot(points.size());
-  oneapi::tbb::parallel_for(Range(0, points.size(), kGrainCheap), [&](const Range& rr) {
-    for (std::size_t s = rr.begin(); s != rr.end(); ++s) slot[order[s]] = static_cast<index_t>(s);
-  });
-  return slot;
+  return rank_by_key(key);
 }
 
 // W of one CSR entry: [[c, s1 sn], [s2 sn, s c]].

@@ -22,4 +22,7 @@ class MortonCoder {
 /// 0..n-1 sorted by (key[i], i): the order depends on the keys alone, at any thread count.
 std::vector<index_t> order_by_key(std::span<const std::uint64_t> key);
 
+/// The inverse of order_by_key: each element's position in that order.
+std::vector<index_t> rank_by_key(std::span<const std::uint64_t> key);
+
 }  // namespace hexflow
