@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # The test job: install what is missing, then three builds of the suite, each run with ctest:
-#  1. Release (GCC, -Werror): every test; label "models" (the pipeline on the CAD parts of the
-#     catalog, minutes) runs here only, label "datasets" (the shared models) only in
-#     test-models.sh.
-#  2. Clang with AddressSanitizer + UndefinedBehaviorSanitizer + libFuzzer coverage: the suite
-#     again (the simple catalog solids through the whole pipeline included), and each fuzz
+#  1. Release (GCC, -Werror): every test but label "datasets" (the shared models: only in
+#     test-models.sh).
+#  2. Clang with AddressSanitizer + UndefinedBehaviorSanitizer + libFuzzer coverage: the same
+#     tests again (the CAD parts of the catalog through the pipeline included), and each fuzz
 #     target for HEXFLOW_FUZZ_SECONDS from its seed corpus.
 #  3. Clang with ThreadSanitizer, oneTBB rebuilt with it: the parallel kernels' tests.
 # Any sanitizer report fails the run. Unity builds (CMAKE_UNITY_BUILD) halve the build time
@@ -29,7 +28,7 @@ stamp "AddressSanitizer + UndefinedBehaviorSanitizer build, tests and fuzzing"
 "$root/scripts/build.sh" "$root/build-asan" "${clang[@]}" -DHEXFLOW_SANITIZE="address;undefined" -DHEXFLOW_FUZZ=ON
 export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-ctest --test-dir "$root/build-asan" -j "$jobs" --output-on-failure -LE "models|datasets"
+ctest --test-dir "$root/build-asan" -j "$jobs" --output-on-failure -LE datasets
 
 stamp "ThreadSanitizer build and tests"
 "$root/scripts/build-tbb-tsan.sh" "$root/build-tsan-tbb"

@@ -6,10 +6,9 @@ hexflow_add_test(test_remesh
 )
 target_link_libraries(test_remesh PRIVATE hexflow::kernels hexflow::datasets)
 
-# The pipeline up to T' on whole models. The five simple catalog solids (seconds) run in every
-# pass, the sanitizers included; the CAD parts (minutes, label "models") in the Release pass
-# only; the shared datasets (label "datasets") only in scripts/test-models.sh (results in
-# bench/RESULTS.md).
+# The pipeline up to T' on whole models. The catalog models run in the Release and the
+# ASan+UBSan passes (the CAD parts, label "models", take minutes under ASan); the shared datasets
+# (label "datasets") only in scripts/test-models.sh (results in bench/RESULTS.md).
 add_executable(test_remesh_models test_remesh_models.cpp)
 target_link_libraries(test_remesh_models PRIVATE hexflow_test_support GTest::gtest_main hexflow::graph
   hexflow::datasets)

@@ -56,18 +56,14 @@ void expect_same_tprime(const graph::PipelineResult& a, const graph::PipelineRes
 }
 
 // Catalog models near their smallest meshes (the CAD parts' floors: thin walls need fine
-// tets). A size where the tet-count search would first try a TetGen run that takes minutes
-// (gear), else a count.
-struct ModelSize {
-  double size;
-  std::size_t tets;
-};
-const std::map<std::string, ModelSize>& catalog_sizes() {
-  static const std::map<std::string, ModelSize> t = {
-      {"box", {0, 0}},           {"lblock", {0, 0}},        {"holed_box", {0, 0}},
-      {"cylinder", {0, 0}},      {"tube", {0, 0}},          {"bracket", {0.485, 0}},
-      {"flange", {0, 40000}},    {"thin_wall", {0, 105000}}, {"engine_block", {0, 20000}},
-      {"gear", {0.46, 0}},       {"elbow", {0, 236000}}};
+// tets), by size: the sizes the tet-count search finds for flange 40 k, thin_wall 105 k,
+// engine_block 20 k and elbow 236 k tets, without its three extra TetGen runs (gear: the
+// search would first try a TetGen run that takes minutes).
+const std::map<std::string, double>& catalog_sizes() {  // 0: the model's default
+  static const std::map<std::string, double> t = {
+      {"box", 0},         {"lblock", 0},        {"holed_box", 0},       {"cylinder", 0},
+      {"tube", 0},        {"bracket", 0.485},   {"flange", 0.298},      {"thin_wall", 0.1466},
+      {"engine_block", 0.8165}, {"gear", 0.46}, {"elbow", 0.1313}};
   return t;
 }
 
@@ -78,8 +74,7 @@ TEST_P(CatalogModels, TPrimeFillsAValidBorderWithinEpsilon) {
   ASSERT_TRUE(catalog_sizes().count(name)) << name << " has no size in this test: add it";
   test::TempDir dir;
   datasets::ModelTetsParams p;
-  p.size = catalog_sizes().at(name).size;
-  p.target_tets = catalog_sizes().at(name).tets;
+  p.size = catalog_sizes().at(name);
   const datasets::ModelTets m = datasets::make_model_tets(name, p);
   const auto input = dir / (name + ".mesh");
   io::write_volume(input, to_hexdom(m.mesh), {});
