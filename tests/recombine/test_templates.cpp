@@ -94,6 +94,48 @@ TEST(RecombineTemplates, RootOrbits) {
   EXPECT_EQ(std::count(y0.begin(), y0.end(), 1), 2);
 }
 
+// The root labellings are one per orbit of the symmetries fixing the decomposition and its root,
+// recomputed here by brute force: every one of the 24 labellings of the root is a kept one
+// composed with such a symmetry, for exactly one kept one.
+TEST(RecombineTemplates, RootLabellingsAreOnePerSymmetryOrbit) {
+  auto masks = [](const std::vector<kernels::LabelTet>& tets, const std::array<std::uint8_t, 8>& s) {
+    std::multiset<int> m;
+    for (const auto& t : tets) m.insert((1 << s[t[0]]) | (1 << s[t[1]]) | (1 << s[t[2]]) | (1 << s[t[3]]));
+    return m;
+  };
+  for (CellType type : {CellType::Hex, CellType::Prism, CellType::Pyramid})
+    for (const auto& t : templates(type)) {
+      const auto& root = t.rep.tets[0];
+      std::array<std::uint8_t, 8> id{};
+      for (std::uint8_t k = 0; k < 8; ++k) id[k] = k;
+      const auto own = masks(t.rep.tets, id);
+      std::vector<kernels::LabelTet> group;  // on root positions
+      for (const auto& s : kernels::cell_symmetries(type)) {
+        if (masks(t.rep.tets, s) != own) continue;
+        kernels::LabelTet g{};
+        bool fixes_root = true;
+        for (std::size_t k = 0; k < 4; ++k) {
+          const auto it = std::find(root.begin(), root.end(), s[root[k]]);
+          fixes_root = fixes_root && it != root.end();
+          if (it != root.end()) g[k] = static_cast<std::uint8_t>(it - root.begin());
+        }
+        if (fixes_root) group.push_back(g);
+      }
+      ASSERT_FALSE(group.empty()) << t.name;  // the identity
+      EXPECT_EQ(t.root_labellings.size() * group.size(), 24u) << t.name;
+      kernels::LabelTet p = {0, 1, 2, 3};
+      do {
+        int hits = 0;
+        for (const auto& g : group)
+          hits += static_cast<int>(std::count(t.root_labellings.begin(), t.root_labellings.end(),
+                                              kernels::LabelTet{p[g[0]], p[g[1]], p[g[2]], p[g[3]]}));
+        EXPECT_EQ(hits, 1) << t.name;
+      } while (std::next_permutation(p.begin(), p.end()));
+    }
+  // The 5-tet hex's 24 symmetries all fix its central tet and permute its corners every way.
+  EXPECT_EQ(templates(CellType::Hex)[0].root_labellings.size(), 1u);
+}
+
 TEST(RecombineTemplates, PrismAndPyramid) {
   const auto prisms = kernels::enumerate_decompositions(CellType::Prism);
   EXPECT_EQ(prisms.size(), 6u);

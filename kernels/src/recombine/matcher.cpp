@@ -1,5 +1,6 @@
 // Labelled template matching (docs Sec. 8.4): from every tet, for every template and each of the
-// 24 ways to label the tet with the root's corners, walk the template's arcs through facet
+// ways to label the tet with the root's corners (24, less those a symmetry of the template
+// relates: Template::root_labellings), walk the template's arcs through facet
 // adjacency while extending an injective corner map; then validate, merge face slivers, score.
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_sort.h>
@@ -21,16 +22,6 @@ namespace hexflow::kernels {
 namespace {
 
 constexpr std::size_t kMatchGrain = 1024;  // tets per chunk; chunk results are merged in chunk order
-
-constexpr auto kPerm4 = [] {
-  std::array<std::array<std::uint8_t, 4>, 24> p{};
-  std::array<std::uint8_t, 4> a = {0, 1, 2, 3};
-  for (int i = 0; i < 24; ++i) {
-    p[static_cast<std::size_t>(i)] = a;
-    std::next_permutation(a.begin(), a.end());
-  }
-  return p;
-}();
 
 // A reflection of each cell (a symmetry of negative determinant), to turn a mirrored match into
 // a positively oriented corner order.
@@ -96,7 +87,7 @@ struct Matcher {
     const Tet& rt = mesh.tets[root];
     const std::size_t n = tp.rep.tets.size();
     const int nc = num_corners(tp.type);
-    for (const auto& perm : kPerm4) {
+    for (const LabelTet& perm : tp.root_labellings) {
       std::array<index_t, 8> phi;
       phi.fill(kInvalid);
       std::array<TetId, 7> node{};

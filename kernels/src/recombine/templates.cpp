@@ -176,6 +176,42 @@ std::vector<std::uint8_t> root_orbit(CellType type, const std::vector<LabelTet>&
   return orbit;
 }
 
+// The labellings of the root tet worth trying (each a map from the root's four label positions
+// to the mesh tet's four vertices). A cell symmetry that maps the decomposition and its root onto
+// themselves turns a match into the same cell (same corners, edges and tets, another corner
+// order), so of the labellings it relates only the lexicographically smallest is kept. Only
+// symmetries of the cell qualify, not every relabelling preserving the tet set: one that is not
+// an isometry of the ideal cell gives the same tets another hex shape, and must be tried.
+// The 5-tet hex: 1 labelling of 24 (its 24 symmetries fix the central tet).
+std::vector<LabelTet> root_labellings(CellType type, const std::vector<LabelTet>& tets) {
+  std::array<std::uint8_t, 8> id{};
+  std::iota(id.begin(), id.end(), std::uint8_t{0});
+  const std::vector<std::uint16_t> own = sorted_masks(tets, id);
+  const LabelTet& root = tets[0];
+  std::vector<LabelTet> stabilizer;  // induced on root positions: position k goes to g[k]
+  for (const auto& s : cell_symmetries(type)) {
+    if (sorted_masks(tets, s) != own) continue;
+    int image = 0;
+    for (std::uint8_t l : root) image |= 1 << s[l];
+    if (image != label_mask(root)) continue;
+    LabelTet g{};
+    for (std::size_t k = 0; k < 4; ++k)
+      g[k] = static_cast<std::uint8_t>(std::find(root.begin(), root.end(), s[root[k]]) - root.begin());
+    stabilizer.push_back(g);
+  }
+  std::vector<LabelTet> out;
+  LabelTet p = {0, 1, 2, 3};
+  do {
+    bool smallest = true;
+    for (const LabelTet& g : stabilizer) {
+      const LabelTet q = {p[g[0]], p[g[1]], p[g[2]], p[g[3]]};
+      if (q < p) smallest = false;
+    }
+    if (smallest) out.push_back(p);
+  } while (std::next_permutation(p.begin(), p.end()));
+  return out;
+}
+
 // Compiles a class representative into a labelled walk: root = a non-sliver tet of maximum
 // degree (it constrains the most neighbours at once), BFS order, closing arcs after the tree.
 Template compile(CellType type, const Decomposition& rep, const std::vector<bool>& flat) {
@@ -226,6 +262,7 @@ Template compile(CellType type, const Decomposition& rep, const std::vector<bool
   tp.rep.diagonal = rep.diagonal;
   tp.rep.num_slivers = rep.num_slivers;
   tp.root_orbit = root_orbit(type, tp.rep.tets);
+  tp.root_labellings = root_labellings(type, tp.rep.tets);
   const auto qf = quad_faces(type);
   for (std::size_t q = 0; q < qf.size(); ++q) {
     const auto& v = qf[q];

@@ -64,6 +64,9 @@ struct Template {
   /// Per node: 1 where a relabelling preserving the tet set can move the root (node 0). The
   /// matcher requires the root to be the smallest tet in these roles (canonical root).
   std::vector<std::uint8_t> root_orbit;
+  /// The labellings of the root to try (root label position k -> vertex perm[k] of the mesh tet):
+  /// one per orbit of the cell symmetries fixing the decomposition and its root (the 5-tet hex: 1).
+  std::vector<LabelTet> root_labellings;
 };
 
 /// The template classes of a cell type, ordered by (tet count, instances descending,
