@@ -73,6 +73,23 @@ struct Matcher {
   const TetAdjacency& adj;
   const RecombineParams& params;
   double max_dev;  // radians
+  double cos_bound;  // sin(max_dev) plus slack: see root_corners_plausible
+
+  // The quad corners that the labelled root spans, against the angle bound that finish() applies
+  // to every quad corner: a labelling whose root already has a corner off by more cannot match,
+  // so its walk is skipped. |angle - 90 deg| > max_dev <=> |cos| > sin(max_dev); the slack keeps
+  // this on the safe side of finish()'s acos (it only skips what finish() would reject).
+  bool root_corners_plausible(const Template& tp, const std::array<index_t, 8>& phi) const {
+    if (!(max_dev < std::numbers::pi / 2)) return true;
+    for (const auto& c : tp.root_corners) {
+      const Vec3& p = mesh.points[phi[c[0]]];
+      const Vec3 u = mesh.points[phi[c[1]]] - p, v = mesh.points[phi[c[2]]] - p;
+      const double nu = u.norm(), nv = v.norm();
+      if (nu == 0 || nv == 0) return false;  // finish() counts a degenerate corner as the worst
+      if (std::abs(u.dot(v)) > cos_bound * (nu * nv)) return false;
+    }
+    return true;
+  }
 
   // The tet across facet `lf` of `t`, or kInvalid on the border or a non-manifold facet.
   TetId across(TetId t, int lf, index_t* apex) const {
@@ -93,6 +110,7 @@ struct Matcher {
       std::array<TetId, 7> node{};
       node[0] = root;
       for (int k = 0; k < 4; ++k) phi[tp.rep.tets[0][static_cast<std::size_t>(k)]] = rt[perm[static_cast<std::size_t>(k)]];
+      if (!root_corners_plausible(tp, phi)) continue;
       std::uint32_t glued = 0;  // bitfield over node facets 4*i+lf: set when the facet is inside H
       bool ok = true;
       for (const WalkStep& s : tp.steps) {
@@ -260,7 +278,8 @@ bool precedes(const Candidate& a, const Candidate& b) {
 
 std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params) {
   HEXFLOW_ASSERT(adj.opposite.size() == 4 * mesh.tets.size());
-  const Matcher m{mesh, adj, params, params.max_angle_deviation_deg * std::numbers::pi / 180.0};
+  const double max_dev = params.max_angle_deviation_deg * std::numbers::pi / 180.0;
+  const Matcher m{mesh, adj, params, max_dev, std::sin(max_dev) + 1e-9};
   std::vector<std::pair<std::uint8_t, const Template*>> active;  // (template id, template)
   auto enable = [&](CellType t, bool on) {
     if (!on) return;

@@ -263,6 +263,13 @@ Template compile(CellType type, const Decomposition& rep, const std::vector<bool
   tp.rep.num_slivers = rep.num_slivers;
   tp.root_orbit = root_orbit(type, tp.rep.tets);
   tp.root_labellings = root_labellings(type, tp.rep.tets);
+  const int root_mask = label_mask(tp.rep.tets[0]);
+  for (const auto& q : quad_faces(type))
+    for (std::size_t k = 0; k < 4; ++k) {
+      const std::array<std::uint8_t, 3> c = {q[k], q[(k + 1) % 4], q[(k + 3) % 4]};
+      if (((1 << c[0]) | (1 << c[1]) | (1 << c[2])) == (root_mask & ((1 << c[0]) | (1 << c[1]) | (1 << c[2]))))
+        tp.root_corners.push_back(c);
+    }
   const auto qf = quad_faces(type);
   for (std::size_t q = 0; q < qf.size(); ++q) {
     const auto& v = qf[q];

@@ -67,6 +67,9 @@ struct Template {
   /// The labellings of the root to try (root label position k -> vertex perm[k] of the mesh tet):
   /// one per orbit of the cell symmetries fixing the decomposition and its root (the 5-tet hex: 1).
   std::vector<LabelTet> root_labellings;
+  /// Quad-face corners the root alone spans: (corner, its two neighbours in the face). Their
+  /// angles are known once the root is labelled, before any walk.
+  std::vector<std::array<std::uint8_t, 3>> root_corners;
 };
 
 /// The template classes of a cell type, ordered by (tet count, instances descending,
