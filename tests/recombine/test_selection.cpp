@@ -39,7 +39,9 @@ TEST(RecombineCompatibility, GridNeighboursAreCompatible) {
 }
 
 TEST(RecombineCompatibility, Rule1SharedTet) {
-  Candidate other = hex({40, 41, 42, 43, 44, 45, 46, 7}, 2000);
+  // A shared tet comes with its four corners shared (incompatible() relies on it): the face
+  // neighbour, compatible, made to claim one of the unit cube's tets.
+  Candidate other = hex({1, 10, 11, 2, 5, 12, 13, 6}, 2000);
   EXPECT_FALSE(incompatible(kUnit, other));
   other.tets[0] = 1000 + 3;
   std::sort(other.tets.begin(), other.tets.begin() + 5);

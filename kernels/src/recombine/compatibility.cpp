@@ -65,6 +65,13 @@ bool bad_quad_contact(const Candidate& a, const Candidate& b) {
 }  // namespace
 
 bool incompatible(const Candidate& a, const Candidate& b) {
+  // Every rule needs two shared corners at least (a shared tet or sliver four, a diagonal or a
+  // quad contact two); most pairs that meet at all meet at one corner only.
+  const int na = num_corners(a.type), nb = num_corners(b.type);
+  int shared = 0;
+  for (int i = 0; i < na; ++i)
+    for (int j = 0; j < nb; ++j) shared += a.corners[static_cast<std::size_t>(i)] == b.corners[static_cast<std::size_t>(j)] ? 1 : 0;
+  if (shared < 2) return false;
   return share_tet(a, b) || edge_is_diagonal(a, b) || edge_is_diagonal(b, a) || bad_quad_contact(a, b);
 }
 

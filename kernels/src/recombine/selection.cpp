@@ -99,13 +99,17 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
         for (index_t v : corners_of(c))
           if (reserve[v].load(std::memory_order_relaxed) != h) return;  // an earlier neighbour is undecided
         std::uint8_t s = kIn;
-        for (index_t v : corners_of(c)) {
-          for (index_t g : index.at(v)) {
+        const auto cc = corners_of(c);
+        for (std::size_t ci = 0; ci < cc.size() && s == kIn; ++ci)
+          for (index_t g : index.at(cc[ci])) {
             if (g >= h) break;  // rows are ascending: the rest come after h in the order
-            if (state[g] == kIn && incompatible(c, sorted[g])) { s = kOut; break; }
+            if (state[g] != kIn) continue;
+            // A neighbour on several corners of c is tested at the first of them only.
+            const auto gc = corners_of(sorted[g]);
+            bool seen = false;
+            for (std::size_t j = 0; j < ci && !seen; ++j) seen = std::find(gc.begin(), gc.end(), cc[j]) != gc.end();
+            if (!seen && incompatible(c, sorted[g])) { s = kOut; break; }
           }
-          if (s == kOut) break;
-        }
         state[h] = s;
       });
       oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
