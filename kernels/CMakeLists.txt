@@ -7,6 +7,7 @@ add_library(hexflow_kernels
   ${HEXFLOW_POINTSET_SOURCES}
   ${HEXFLOW_REMESH_SOURCES}
   src/tetgen/tetgen_adapter.cpp
+  src/tetgen/tetgen_assert.cpp
   src/tetgen/tetrahedralize.cpp
   src/sparse/csr_assembly.cpp
   src/sparse/pcg.cpp
@@ -27,3 +28,6 @@ target_include_directories(hexflow_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(hexflow_kernels PUBLIC hexflow::engine PRIVATE TetGen::TetGen)
 hexflow_set_warnings(hexflow_kernels)
 hexflow_pch(hexflow_kernels <Eigen/Dense> <tbb/parallel_for.h> <tbb/parallel_reduce.h> <vector> <algorithm>)
+# Replaces glibc's __assert_fail (see the file): it must not see glibc's declaration.
+set_source_files_properties(src/tetgen/tetgen_assert.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+                            SKIP_UNITY_BUILD_INCLUSION ON)

@@ -28,6 +28,7 @@ stamp "AddressSanitizer + UndefinedBehaviorSanitizer build, tests and fuzzing"
 "$root/scripts/build.sh" "$root/build-asan" "${clang[@]}" -DHEXFLOW_SANITIZE="address;undefined" -DHEXFLOW_FUZZ=ON
 export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+export LSAN_OPTIONS=suppressions=$root/cmake/lsan-suppressions.txt:print_suppressions=0
 ctest --test-dir "$root/build-asan" -j "$jobs" --output-on-failure -LE datasets
 
 stamp "ThreadSanitizer build and tests"

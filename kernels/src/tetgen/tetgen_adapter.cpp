@@ -2,9 +2,12 @@
 
 #include <limits>
 #include <mutex>
+#include <numeric>
+#include <cstdint>
 #include <string>
 
 #include "hexflow/engine/errors.h"
+#include "tetgen_assert.h"
 
 #ifndef TETLIBRARY
 #define TETLIBRARY
@@ -20,6 +23,11 @@ std::mutex& tetgen_mutex() {
 }
 
 // TetGen's terminatetetgen() codes (tetgen.h).
+[[noreturn]] void rethrow_assertion(const TetgenAssertion& a) {
+  throw GeometryError(std::string("TetGen stopped on a degenerate configuration of the points (its assertion `") +
+                      (a.expression ? a.expression : "?") + "' at tetgen.cxx:" + std::to_string(a.line) + ")");
+}
+
 [[noreturn]] void rethrow_tetgen(int code) {
   switch (code) {
     case 1: throw GeometryError("TetGen ran out of memory");
@@ -68,11 +76,14 @@ std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points) {
   std::string sw = "QJ";
   {
     std::lock_guard<std::mutex> lock(tetgen_mutex());
+    link_tetgen_assertions();
     try {
       tetrahedralize(sw.data(), &in, &out);
     } catch (int code) {
       if (code == 10 || code == 4) throw GeometryError("the points are degenerate (all coplanar?): no Delaunay tetrahedra");
       rethrow_tetgen(code);
+    } catch (const TetgenAssertion& a) {
+      rethrow_assertion(a);
     }
   }
   if (out.numberoftetrahedra > 0 && out.numberofcorners != 4)
@@ -91,14 +102,22 @@ std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points) {
   return tets;
 }
 
-TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches) {
+namespace {
+// One TetGen run of the PLC with the points handed over in `order` (TetGen's point i is
+// points[order[i]]); the result is numbered like `points` again. A failed TetGen assertion
+// propagates as TetgenAssertion.
+TetgenRun run_plc_once(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches,
+                       const std::vector<index_t>& order) {
+  const std::size_t n = points.size();
+  std::vector<index_t> rank(n);
+  for (std::size_t i = 0; i < n; ++i) rank[order[i]] = static_cast<index_t>(i);
   tetgenio in, out;
   in.firstnumber = 0;
-  in.numberofpoints = static_cast<int>(points.size());
+  in.numberofpoints = static_cast<int>(n);
   // tetgenio's destructor delete[]s these arrays, so they are allocated with new[].
-  in.pointlist = new REAL[3 * points.size()];
-  for (std::size_t i = 0; i < points.size(); ++i)
-    for (int d = 0; d < 3; ++d) in.pointlist[3 * i + d] = points[i][d];
+  in.pointlist = new REAL[3 * n];
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) in.pointlist[3 * i + d] = points[order[i]][d];
   in.numberoffacets = static_cast<int>(triangles.size());
   in.facetlist = new tetgenio::facet[triangles.size()];
   in.facetmarkerlist = nullptr;
@@ -111,12 +130,13 @@ TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>
     tetgenio::polygon& poly = facet.polygonlist[0];
     poly.numberofvertices = 3;
     poly.vertexlist = new int[3];
-    for (int k = 0; k < 3; ++k) poly.vertexlist[k] = static_cast<int>(triangles[f][k]);
+    for (int k = 0; k < 3; ++k) poly.vertexlist[k] = static_cast<int>(rank[triangles[f][k]]);
   }
 
   std::string sw = switches;
   {
     std::lock_guard<std::mutex> lock(tetgen_mutex());
+    link_tetgen_assertions();
     try {
       tetrahedralize(sw.data(), &in, &out);
     } catch (int code) {
@@ -127,15 +147,50 @@ TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>
   TetgenRun run;
   if (out.numberofcorners != 4 && out.numberoftetrahedra > 0)
     throw InternalError("TetGen returned non-linear tets", std::source_location::current());
+  if (out.numberofpoints < in.numberofpoints)
+    throw InternalError("TetGen returned fewer points than it was given", std::source_location::current());
+  // Input points back in their own numbering, Steiner points (TetGen appends them) after.
+  auto ours = [&](int v) { return v < static_cast<int>(n) ? order[static_cast<std::size_t>(v)] : static_cast<index_t>(v); };
   run.points_out.resize(static_cast<std::size_t>(out.numberofpoints));
   for (int i = 0; i < out.numberofpoints; ++i)
-    run.points_out[i] = Vec3(out.pointlist[3 * i], out.pointlist[3 * i + 1], out.pointlist[3 * i + 2]);
+    run.points_out[ours(i)] = Vec3(out.pointlist[3 * i], out.pointlist[3 * i + 1], out.pointlist[3 * i + 2]);
   run.tets_out.resize(static_cast<std::size_t>(out.numberoftetrahedra));
   const int base = out.firstnumber;
   for (int t = 0; t < out.numberoftetrahedra; ++t)
-    for (int k = 0; k < 4; ++k)
-      run.tets_out[t][k] = static_cast<index_t>(out.tetrahedronlist[4 * t + k] - base);
+    for (int k = 0; k < 4; ++k) {
+      const int v = out.tetrahedronlist[4 * t + k] - base;
+      if (v < 0 || v >= out.numberofpoints)
+        throw InternalError("TetGen returned an out-of-range vertex", std::source_location::current());
+      run.tets_out[t][k] = ours(v);
+    }
   return run;
+}
+
+std::uint64_t mix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+}  // namespace
+
+// TetGen's symbolic perturbation ranks co-spherical points by their index, and for some orders
+// its own assertion fails (a cube with one corner pulled up: insphere_s's `oriB != 0.0` in the
+// initial Delaunay). Such a run is retried with the points in other orders, fixed pseudo-random
+// ones (Fisher-Yates on a fixed hash), so the result stays a function of the input alone.
+TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches) {
+  constexpr int kOrders = 4;
+  std::vector<index_t> order(points.size());
+  for (int attempt = 0;; ++attempt) {
+    std::iota(order.begin(), order.end(), index_t{0});
+    for (std::size_t i = order.size(); attempt > 0 && i > 1; --i)
+      std::swap(order[i - 1], order[mix64(static_cast<std::uint64_t>(attempt) << 40 ^ i) % i]);
+    try {
+      return run_plc_once(points, triangles, switches, order);
+    } catch (const TetgenAssertion& a) {
+      if (attempt + 1 == kOrders) rethrow_assertion(a);
+    }
+  }
 }
 
 }  // namespace hexflow::kernels::detail
