@@ -1,5 +1,5 @@
-// Issue 6's acceptance on real models: the pipeline up to T' on every catalog model (label
-// "models") and on every model of ../shared/datasets (label "datasets", skipped where absent):
+// Issue 6's acceptance on real models: the pipeline up to T' on every catalog model (the CAD
+// parts with label "models") and on every model of ../shared/datasets (label "datasets", skipped where absent):
 // a closed, manifold, oriented, self-intersection-free border within epsilon of dT both ways,
 // and T' filling exactly the volume the border encloses.
 #include <gtest/gtest.h>

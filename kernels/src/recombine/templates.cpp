@@ -180,8 +180,8 @@ std::vector<std::uint8_t> root_orbit(CellType type, const std::vector<LabelTet>&
 // to the mesh tet's four vertices). A cell symmetry that maps the decomposition and its root onto
 // themselves turns a match into the same cell (same corners, edges and tets, another corner
 // order), so of the labellings it relates only the lexicographically smallest is kept. Only
-// symmetries of the cell qualify, not every relabelling preserving the tet set: one that is not
-// an isometry of the ideal cell gives the same tets another hex shape, and must be tried.
+// symmetries of the cell (of its edge graph) qualify, not every relabelling preserving the tet
+// set: one that moves the edges gives the same tets another cell shape, and must be tried.
 // The 5-tet hex: 1 labelling of 24 (its 24 symmetries fix the central tet).
 std::vector<LabelTet> root_labellings(CellType type, const std::vector<LabelTet>& tets) {
   std::array<std::uint8_t, 8> id{};
