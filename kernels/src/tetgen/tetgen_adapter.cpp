@@ -22,12 +22,15 @@ std::mutex& tetgen_mutex() {
   return m;
 }
 
-// TetGen's terminatetetgen() codes (tetgen.h).
+// A failed TetGen assertion (tetgen_assert.cpp), where no other point order is tried or left.
 [[noreturn]] void rethrow_assertion(const TetgenAssertion& a) {
+  const std::string file = a.file ? a.file : "?";
   throw GeometryError(std::string("TetGen stopped on a degenerate configuration of the points (its assertion `") +
-                      (a.expression ? a.expression : "?") + "' at tetgen.cxx:" + std::to_string(a.line) + ")");
+                      (a.expression ? a.expression : "?") + "' at " + file.substr(file.find_last_of('/') + 1) + ":" +
+                      std::to_string(a.line) + ")");
 }
 
+// TetGen's terminatetetgen() codes (tetgen.h).
 [[noreturn]] void rethrow_tetgen(int code) {
   switch (code) {
     case 1: throw GeometryError("TetGen ran out of memory");

@@ -16,7 +16,9 @@ void hexflow::kernels::detail::link_tetgen_assertions() {}
 
 extern "C" [[noreturn]] void __assert_fail(const char* assertion, const char* file, unsigned int line,
                                            const char* function) {
-  if (file && std::strstr(file, "tetgen")) throw hexflow::kernels::detail::TetgenAssertion{assertion, line};
+  // TetGen 1.5 is tetgen.cxx and predicates.cxx.
+  if (file && (std::strstr(file, "tetgen.cxx") || std::strstr(file, "predicates.cxx")))
+    throw hexflow::kernels::detail::TetgenAssertion{assertion, file, line};
   std::fprintf(stderr, "%s:%u: %s: Assertion `%s' failed.\n", file ? file : "?", line, function ? function : "?",
                assertion ? assertion : "?");
   std::abort();

@@ -7,7 +7,8 @@ namespace hexflow::kernels::detail {
 /// Thrown in place of TetGen's failed assertions; run_tetgen_* turn it into a GeometryError.
 struct TetgenAssertion {
   const char* expression;  ///< the asserted expression (static storage in libtet)
-  unsigned line;           ///< line in tetgen.cxx
+  const char* file;        ///< TetGen's source file, as compiled (static storage)
+  unsigned line;
 };
 
 /// Does nothing; calling it makes the linker take tetgen_assert.cpp (and its __assert_fail)
