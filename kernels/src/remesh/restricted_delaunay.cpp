@@ -8,6 +8,7 @@
 #include "../tetgen/tetgen_adapter.h"
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/errors.h"
+#include "hexflow/engine/hash.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/engine/tet_adjacency.h"
 
@@ -22,13 +23,6 @@ Vec3 circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return a + (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u) + w.squaredNorm() * u.cross(v)) / det;
 }
 
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 }  // namespace
 
 Vec3 jitter_offset(std::uint64_t i, double amplitude) {

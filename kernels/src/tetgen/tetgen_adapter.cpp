@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hexflow/engine/errors.h"
+#include "hexflow/engine/hash.h"
 #include "tetgen_assert.h"
 
 #ifndef TETLIBRARY
@@ -168,13 +169,6 @@ TetgenRun run_plc_once(const std::vector<Vec3>& points, const std::vector<Tri>& 
     }
   return run;
 }
-
-std::uint64_t mix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 }  // namespace
 
 // TetGen's symbolic perturbation ranks co-spherical points by their index, and for some orders
@@ -187,7 +181,7 @@ TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>
   for (int attempt = 0;; ++attempt) {
     std::iota(order.begin(), order.end(), index_t{0});
     for (std::size_t i = order.size(); attempt > 0 && i > 1; --i)
-      std::swap(order[i - 1], order[mix64(static_cast<std::uint64_t>(attempt) << 40 ^ i) % i]);
+      std::swap(order[i - 1], order[splitmix64(static_cast<std::uint64_t>(attempt) << 40 ^ i) % i]);
     try {
       return run_plc_once(points, triangles, switches, order);
     } catch (const TetgenAssertion& a) {
