@@ -1,9 +1,9 @@
 #include "tetgen_adapter.h"
 
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <numeric>
-#include <cstdint>
 #include <string>
 
 #include "hexflow/engine/errors.h"

@@ -14,8 +14,9 @@ struct TetgenRun {
 };
 
 /// Runs tetrahedralize(switches) on the PLC (points, triangles). TetGen's errors are turned
-/// into GeometryError (bad input) or InternalError (TetGen failure). Serialized: TetGen keeps
-/// global state in its predicates, so calls never overlap.
+/// into GeometryError (bad input) or InternalError (TetGen failure); a failed TetGen assertion
+/// (tetgen_assert.cpp) is retried with the points in up to 3 other fixed orders, then is a
+/// GeometryError. Serialized: TetGen keeps global state in its predicates, so calls never overlap.
 TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches);
 
 /// Whether the points span 3-D (exact: some point is off the plane of a non-collinear triple).
@@ -24,7 +25,8 @@ bool points_span_3d(const std::vector<Vec3>& points);
 /// Delaunay tetrahedralization of a point set (no -p; switches "QJ": quiet, keep every input
 /// point so that tet vertices are input indices; duplicated points stay unreferenced). Exact
 /// predicates with symbolic perturbation choose among co-spherical configurations, so the
-/// result is a deterministic function of the points. Serialized like run_tetgen_plc.
+/// result is a deterministic function of the points. Serialized like run_tetgen_plc; a failed
+/// TetGen assertion is a GeometryError (no retry: the seeds come jittered).
 std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points);
 
 }  // namespace hexflow::kernels::detail
