@@ -84,14 +84,16 @@ std::vector<Vec3> reference_u(const Field& f, const kernels::EdgeTransport& t, c
     for (int d = 0; d < 3; ++d) {
       const int r = t.rotation[e].perm()[static_cast<std::size_t>(d)];
       const double s = t.rotation[e].sign()[static_cast<std::size_t>(d)];
+      // The kernel stores cos and sin in single precision (pgp.cpp, Coupling): so does the reference.
       const double th = 2 * std::numbers::pi * t.gradient[e][d];
+      const double c = static_cast<float>(std::cos(th)), sn = static_cast<float>(std::sin(th));
       const Eigen::Index ai = 2 * (3 * i + d), bi = ai + 1, aj = 2 * (3 * j + r), bj = aj + 1;
-      a(row, ai) = std::cos(th);
-      a(row, bi) = -std::sin(th);
+      a(row, ai) = c;
+      a(row, bi) = -sn;
       a(row, aj) = -1;
       ++row;
-      a(row, ai) = std::sin(th);
-      a(row, bi) = std::cos(th);
+      a(row, ai) = sn;
+      a(row, bi) = c;
       a(row, bj) = -s;
       ++row;
     }

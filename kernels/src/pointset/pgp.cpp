@@ -59,14 +59,17 @@ std::vector<index_t> vertex_slots(std::span<const Vec3> points) {
   return rank_by_key(key);
 }
 
-// W of one CSR entry: [[c, s1 sn], [s2 sn, s c]].
+// W of one CSR entry, row-major, in single precision: the product streams one per entry. An
+// entry whose column is locked is zero (its contribution is in the right-hand side), so the
+// product tests nothing per entry. Both together (16 bytes instead of 32, no lock test) took the
+// PGP step on the 1 M-tet engine block from 8.1 to 5.8 s; packing it into 8 bytes and a sign bit
+// gained nothing more. W_qp is built from the same rounded cos and sin as W_pq, so the operator
+// stays exactly symmetric; 1e-7 in the coefficients is far below the error of the g they encode.
 struct Coupling {
-  double c, sn;
-  float s1, s2, s;
+  float w00, w01, w10, w11;
 };
 
-// (D - W) on the interleaved (a, b) unknowns; locked rows act as the identity and locked
-// columns are skipped (their values moved to the right-hand side).
+// (D - W) on the interleaved (a, b) unknowns; locked rows act as the identity.
 class ConnectionLaplacian final : public LinearOperator {
  public:
   ConnectionLaplacian(const CsrMatrix& m, const std::vector<Coupling>& w, const std::vector<std::uint8_t>& locked)
@@ -84,11 +87,10 @@ class ConnectionLaplacian final : public LinearOperator {
         double ya = deg * x[2 * p], yb = deg * x[2 * p + 1];
         for (std::size_t k = m_.row_ptr[p]; k != m_.row_ptr[p + 1]; ++k) {
           const index_t q = m_.col[k];
-          if (locked_[q]) continue;
           const Coupling& w = w_[k];
           const double a = x[2 * q], b = x[2 * q + 1];
-          ya -= w.c * a + w.s1 * w.sn * b;
-          yb -= w.s2 * w.sn * a + w.s * w.c * b;
+          ya -= w.w00 * a + w.w01 * b;
+          yb -= w.w10 * a + w.w11 * b;
         }
         y[2 * p] = ya;
         y[2 * p + 1] = yb;
@@ -112,8 +114,8 @@ std::vector<Coupling> couplings(const CsrMatrix& m, const EdgeTransport& t) {
       const double theta = kTwoPi * t.gradient[e][static_cast<Eigen::Index>(d)];
       const float s = static_cast<float>(t.rotation[e].sign()[d]);
       // Forward W = [[c, s sn], [-sn, s c]]; the transposed entry holds W^T = [[c, -sn], [s sn, s c]].
-      w[k] = transposed ? Coupling{std::cos(theta), std::sin(theta), -1.0f, s, s}
-                        : Coupling{std::cos(theta), std::sin(theta), s, -1.0f, s};
+      const auto c = static_cast<float>(std::cos(theta)), sn = static_cast<float>(std::sin(theta));
+      w[k] = transposed ? Coupling{c, -sn, s * sn, s * c} : Coupling{c, s * sn, -sn, s * c};
     }
   });
   return w;
@@ -194,7 +196,7 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
   const std::vector<index_t> slot = vertex_slots(points);
   const CsrMatrix m = assemble_csr(n, n, ConnectionSource(edges, transport, slot));
   HEXFLOW_ASSERT(m.nnz() == 6 * edges.edges.size());  // no (p, q) pair merged
-  const std::vector<Coupling> w = couplings(m, transport);
+  std::vector<Coupling> w = couplings(m, transport);
   std::vector<std::uint8_t> locked(n, 0);
   {
     const std::vector<std::uint8_t> by_vertex = boundary_locks(points, tris, frames, params.boundary_cos);
@@ -216,9 +218,10 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
       }
       double ra = 0, rb = 0;
       for (std::size_t k = m.row_ptr[p]; k != m.row_ptr[p + 1]; ++k)
-        if (locked[m.col[k]]) {
-          ra += w[k].c;
-          rb += w[k].s2 * w[k].sn;
+        if (locked[m.col[k]]) {  // W_pq (1, 0)
+          ra += w[k].w00;
+          rb += w[k].w10;
+          w[k] = {};
         }
       rhs[2 * p] = ra;
       rhs[2 * p + 1] = rb;
