@@ -126,9 +126,10 @@ FrameFieldResult compute_frame_field(const TetMesh& mesh, const TetAdjacency& ad
   for_each(nu, kGrainCheap, [&](std::size_t u) { std::copy_n(g.nbr.data() + g.ptr[u], prefix[u], sys.nbr.data() + sys.ptr[u]); });
 
   std::vector<double> x(nu * kB, 0.0), rhs(nu * kB);
-  detail::FrameCgWorkspace workspace;
+  PcgWorkspace workspace;
   auto solve = [&](double mu, double tolerance) {
-    const detail::FrameCgResult r = detail::solve_frame_system(sys, mu, rhs, x, tolerance, 20000, workspace);
+    const PcgResult r = solve_pcg(detail::FrameOperator(sys, mu), detail::FrameBlockJacobi(sys, mu), rhs, x,
+                                  {tolerance, 20000}, &workspace);
     res.cg_iterations += r.iterations;
     res.cg_residual = r.relative_residual;
   };

@@ -1,4 +1,5 @@
-/// detail: the linear system of the frame field and its CG solver (algorithms.md §1.3, §1.5).
+/// detail: the linear system of the frame field (algorithms.md §1.3, §1.5) as an operator and a
+/// block-Jacobi preconditioner of the shared parallel CG (kernels/sparse/pcg.h).
 /// Included by frame_field.cpp only (a header so that kernels/CMakeLists.txt needs no change).
 ///
 /// Unknowns are the stacked 9-vectors of the non-locked vertices. The matrix is
@@ -7,8 +8,8 @@
 /// their values go to the right-hand side), P projecting a normal vertex's coefficients
 /// orthogonally to its two free directions u0, u8. L is applied from the neighbour lists alone
 /// (every off-diagonal entry is -1): no values to read, half the memory traffic of a CSR SpMV.
-/// CG runs three fused passes per iteration, with per-block partial sums over fixed row blocks
-/// added in block order: bitwise identical at any thread count.
+/// The product sums x . y over fixed row blocks added in block order: bitwise identical at any
+/// thread count.
 #pragma once
 #include <oneapi/tbb/parallel_for.h>
 
@@ -19,6 +20,7 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/progress.h"
 #include "hexflow/kernels/frames/sh_l4.h"
+#include "hexflow/kernels/sparse/pcg.h"
 
 namespace hexflow::kernels::detail {
 
@@ -30,15 +32,6 @@ struct FrameSystem {
   std::vector<SH9> u0, u8;           ///< per normal unknown: the free directions (unit, orthogonal)
   double w2 = 0;                     ///< boundary penalty
   std::size_t size() const { return degree.size(); }
-};
-
-struct FrameCgResult {
-  int iterations = 0;
-  double relative_residual = 0;
-};
-
-struct FrameCgWorkspace {
-  std::vector<double> r, p, q, partial;
 };
 
 namespace frame_cg {
@@ -106,82 +99,38 @@ inline double apply_rows(const FrameSystem& s, double mu, const double* x, doubl
 }
 }  // namespace frame_cg
 
-/// Solves (A + mu-shift) x = b from the initial x to |b - A x| <= tolerance |b|, with the
-/// block-Jacobi preconditioner above.
-inline FrameCgResult solve_frame_system(const FrameSystem& s, double mu, std::span<const double> b, std::span<double> x,
-                                        double tolerance, int max_iterations, FrameCgWorkspace& w) {
-  using namespace frame_cg;
-  const std::size_t rows = s.size(), n = rows * 9, blocks = (rows + kRowBlock - 1) / kRowBlock;
-  HEXFLOW_ASSERT(b.size() == n && x.size() == n);
-  FrameCgResult res;
-  for (auto* v : {&w.r, &w.p, &w.q}) v->resize(n);
-  w.partial.assign(2 * blocks, 0.0);
-  double* part = w.partial.data();
-  double *r = w.r.data(), *p = w.p.data(), *q = w.q.data();
+/// A + mu I (x) I9 as an operator of the shared CG: the product and p . q in one pass over
+/// fixed row blocks, summed in block order.
+class FrameOperator final : public LinearOperator {
+ public:
+  FrameOperator(const FrameSystem& s, double mu) : s_(s), mu_(mu), partial_((s.size() + frame_cg::kRowBlock - 1) / frame_cg::kRowBlock) {}
+  std::size_t size() const override { return s_.size() * 9; }
+  void apply(std::span<const double> x, std::span<double> y) const override { apply_dot(x, y); }
+  double apply_dot(std::span<const double> x, std::span<double> y) const override {
+    frame_cg::for_blocks(s_.size(), [&](std::size_t blk, std::size_t f, std::size_t l) {
+      partial_[blk] = frame_cg::apply_rows(s_, mu_, x.data(), y.data(), f, l);
+    });
+    return frame_cg::sum_in_order(partial_, partial_.size());
+  }
 
-  // r = b - A x, p = z = M^-1 r; partial sums of b.b, r.z, r.r.
-  for_blocks(rows, [&](std::size_t, std::size_t f, std::size_t l) { apply_rows(s, mu, x.data(), q, f, l); });
-  std::vector<double> bb(blocks), rz0(blocks), rr0(blocks);
-  for_blocks(rows, [&](std::size_t blk, std::size_t f, std::size_t l) {
-    double sb = 0, sz = 0, sr = 0;
-    for (std::size_t u = f; u < l; ++u) {
-      for (std::size_t i = u * 9; i < u * 9 + 9; ++i) {
-        r[i] = b[i] - q[i];
-        sb += b[i] * b[i];
-        sr += r[i] * r[i];
-      }
-      precondition_row(s, mu, u, r + u * 9, p + u * 9);
-      for (std::size_t i = u * 9; i < u * 9 + 9; ++i) sz += r[i] * p[i];
-    }
-    bb[blk] = sb, rz0[blk] = sz, rr0[blk] = sr;
-  });
-  const double bnorm = std::sqrt(sum_in_order(bb, blocks));
-  if (bnorm == 0) {
-    for (double& v : x) v = 0;
-    return res;
+ private:
+  const FrameSystem& s_;
+  double mu_;
+  mutable std::vector<double> partial_;
+};
+
+/// The 9x9 diagonal blocks of A + mu I, inverted in closed form (precondition_row).
+class FrameBlockJacobi final : public Preconditioner {
+ public:
+  FrameBlockJacobi(const FrameSystem& s, double mu) : s_(s), mu_(mu) {}
+  std::size_t block() const override { return 9; }
+  void apply(std::size_t first, std::size_t last, const double* r, double* z) const override {
+    for (std::size_t u = first / 9; u < last / 9; ++u) frame_cg::precondition_row(s_, mu_, u, r + u * 9, z + (u * 9 - first));
   }
-  double rz = sum_in_order(rz0, blocks), rnorm = std::sqrt(sum_in_order(rr0, blocks));
-  const double target = tolerance * bnorm;
-  int it = 0;
-  while (rnorm > target && it < max_iterations) {
-    // Pass 1: q = A p and p.q.
-    for_blocks(rows, [&](std::size_t blk, std::size_t f, std::size_t l) { part[blk] = apply_rows(s, mu, p, q, f, l); });
-    const double pq = sum_in_order(w.partial, blocks);
-    if (!(pq > 0)) break;  // not positive definite along p (or breakdown): stop, report
-    const double alpha = rz / pq;
-    // Pass 2: x += alpha p, r -= alpha q; r.z and r.r (z recomputed in pass 3, never stored).
-    for_blocks(rows, [&](std::size_t blk, std::size_t f, std::size_t l) {
-      double sz = 0, sr = 0;
-      double z[9];
-      for (std::size_t u = f; u < l; ++u) {
-        for (std::size_t i = u * 9; i < u * 9 + 9; ++i) {
-          x[i] += alpha * p[i];
-          r[i] -= alpha * q[i];
-          sr += r[i] * r[i];
-        }
-        precondition_row(s, mu, u, r + u * 9, z);
-        for (int c = 0; c < 9; ++c) sz += r[u * 9 + c] * z[c];
-      }
-      part[blk] = sz, part[blocks + blk] = sr;
-    });
-    double rz_next = 0, rr = 0;
-    for (std::size_t k = 0; k < blocks; ++k) rz_next += part[k], rr += part[blocks + k];
-    const double beta = rz_next / rz;
-    rz = rz_next;
-    rnorm = std::sqrt(rr);
-    // Pass 3: p = z + beta p.
-    for_blocks(rows, [&](std::size_t, std::size_t f, std::size_t l) {
-      double z[9];
-      for (std::size_t u = f; u < l; ++u) {
-        precondition_row(s, mu, u, r + u * 9, z);
-        for (int c = 0; c < 9; ++c) p[u * 9 + c] = z[c] + beta * p[u * 9 + c];
-      }
-    });
-    if (++it % 16 == 0) progress_tick();
-  }
-  res.iterations = it;
-  res.relative_residual = rnorm / bnorm;
-  return res;
-}
+
+ private:
+  const FrameSystem& s_;
+  double mu_;
+};
 
 }  // namespace hexflow::kernels::detail

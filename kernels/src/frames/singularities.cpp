@@ -43,12 +43,7 @@ std::vector<TetId> ff_singular_tets(const TetMesh& mesh, const MeshEdges& edges,
         const CubeRotation rab = edge_rotation[tet_edges[6 * t + kLocalEdge[a][b]]];
         return c[a] < c[b] ? rab : rab.inverse();
       };
-      for (const auto& f : kTetFacetVerts) {
-        if (!(r(f[0], f[1]) * r(f[1], f[2]) * r(f[2], f[0]) == CubeRotation::identity())) {
-          singular[t] = 1;
-          break;
-        }
-      }
+      singular[t] = tet_is_ff_singular(r) ? 1 : 0;
     }
   });
   std::vector<TetId> out;

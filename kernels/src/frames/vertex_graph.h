@@ -118,11 +118,7 @@ inline std::vector<TetId> graph_singular_tets(const TetMesh& mesh, const VertexG
       rr[lo][hi] = x;
       rr[hi][lo] = x.inverse();
     }
-    for (const auto& f : kTetFacetVerts)
-      if (!(rr[f[0]][f[1]] * rr[f[1]][f[2]] * rr[f[2]][f[0]] == CubeRotation::identity())) {
-        singular[t] = 1;
-        break;
-      }
+    singular[t] = tet_is_ff_singular([&](int a, int b) { return rr[a][b]; }) ? 1 : 0;
   });
   std::vector<TetId> out;
   for (std::size_t t = 0; t < singular.size(); ++t)

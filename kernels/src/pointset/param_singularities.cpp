@@ -13,8 +13,7 @@ std::vector<std::uint8_t> ff_singular_triangles(const MeshTriangles& tris, const
   oneapi::tbb::parallel_for(Range(0, out.size(), kGrainCheap), [&](const Range& r) {
     for (std::size_t t = r.begin(); t != r.end(); ++t) {
       const auto& e = tris.edges[t];  // ij, jk, ik
-      const CubeRotation loop = rotation[e[0]] * rotation[e[1]] * rotation[e[2]].inverse();
-      out[t] = loop == CubeRotation::identity() ? 0 : 1;
+      out[t] = turns_around(rotation[e[0]], rotation[e[1]], rotation[e[2]].inverse()) ? 1 : 0;
     }
   });
   return out;

@@ -4,6 +4,7 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -14,13 +15,6 @@ namespace hexflow::kernels {
 
 namespace {
 using Range = oneapi::tbb::blocked_range<std::size_t>;
-
-// Two running sums carried through one deterministic reduction.
-struct Dots2 {
-  double rz = 0, rr = 0;
-  Dots2 operator+(const Dots2& o) const { return {rz + o.rz, rr + o.rr}; }
-  Dots2& operator+=(const Dots2& o) { return *this = *this + o; }
-};
 
 template <class F>
 void for_each_index(std::size_t n, F&& f) {
@@ -83,54 +77,112 @@ double dot(std::span<const double> a, std::span<const double> b) {
   return deterministic_sum(a.size(), 0.0, [&](std::size_t i) { return a[i] * b[i]; });
 }
 
-PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
-                    std::span<double> x, const PcgParams& params, PcgWorkspace* workspace) {
+double LinearOperator::apply_dot(std::span<const double> x, std::span<double> y) const {
+  apply(x, y);
+  return dot(x, y);
+}
+
+namespace {
+// A chunk of unknowns: a whole number of preconditioner blocks, about 4096 unknowns (z of one
+// chunk lives on the stack).
+constexpr std::size_t kChunkTarget = 4096;
+
+struct Chunks {
+  std::size_t n, len, count;
+  Chunks(std::size_t n_, std::size_t block) : n(n_), len(block * std::max<std::size_t>(1, kChunkTarget / block)) {
+    count = (n + len - 1) / len;
+  }
+  std::size_t first(std::size_t c) const { return c * len; }
+  std::size_t last(std::size_t c) const { return std::min(n, (c + 1) * len); }
+};
+
+// Runs f(chunk, first, last) over all chunks in parallel.
+template <class F>
+void for_chunks(const Chunks& ch, F&& f) {
+  oneapi::tbb::parallel_for(Range(0, ch.count, 1), [&](const Range& rr) {
+    for (std::size_t c = rr.begin(); c != rr.end(); ++c) f(c, ch.first(c), ch.last(c));
+  });
+}
+
+double sum_in_order(const double* v, std::size_t n) {
+  double s = 0;
+  for (std::size_t i = 0; i < n; ++i) s += v[i];
+  return s;
+}
+}  // namespace
+
+PcgResult solve_pcg(const LinearOperator& a, const Preconditioner& m, std::span<const double> b, std::span<double> x,
+                    const PcgParams& params, PcgWorkspace* workspace) {
   const std::size_t n = a.size();
-  HEXFLOW_ASSERT(b.size() == n && x.size() == n && inv_diag.size() == n);
+  HEXFLOW_ASSERT(b.size() == n && x.size() == n && m.block() >= 1 && m.block() <= kChunkTarget && n % m.block() == 0);
   PcgResult result;
-  const double bnorm = std::sqrt(dot(b, b));
+  PcgWorkspace local;
+  PcgWorkspace& w = workspace ? *workspace : local;
+  for (auto* v : {&w.r, &w.p, &w.q}) v->resize(n);  // every entry is written before use
+  const Chunks ch(n, m.block());
+  w.partial.assign(3 * ch.count, 0.0);
+  double *r = w.r.data(), *p = w.p.data(), *q = w.q.data(), *part = w.partial.data();
+
+  // r = b - A x, p = z; partial sums of b.b, r.z and r.r.
+  a.apply(x, w.q);
+  for_chunks(ch, [&](std::size_t c, std::size_t f, std::size_t l) {
+    double sb = 0, sz = 0, sr = 0;
+    for (std::size_t i = f; i < l; ++i) {
+      r[i] = b[i] - q[i];
+      sb += b[i] * b[i];
+      sr += r[i] * r[i];
+    }
+    m.apply(f, l, r, p + f);
+    for (std::size_t i = f; i < l; ++i) sz += r[i] * p[i];
+    part[c] = sb, part[ch.count + c] = sz, part[2 * ch.count + c] = sr;
+  });
+  const double bnorm = std::sqrt(sum_in_order(part, ch.count));
   if (bnorm == 0) {
     for_each_index(n, [&](std::size_t i) { x[i] = 0; });
     result.converged = true;
     return result;
   }
-  PcgWorkspace local;
-  PcgWorkspace& w = workspace ? *workspace : local;
-  for (auto* v : {&w.r, &w.z, &w.p, &w.q}) v->resize(n);  // every entry is written before use
-  std::vector<double>&r = w.r, &z = w.z, &p = w.p, &q = w.q;
-  a.apply(x, q);
-  for_each_index(n, [&](std::size_t i) {
-    r[i] = b[i] - q[i];
-    z[i] = inv_diag[i] * r[i];
-    p[i] = z[i];
-  });
-  double rz = dot(r, z);
-  double rnorm = std::sqrt(dot(r, r));
+  double rz = sum_in_order(part + ch.count, ch.count);
+  double rnorm = std::sqrt(sum_in_order(part + 2 * ch.count, ch.count));
   const double target = params.tolerance * bnorm;
   int it = 0;
   while (rnorm > target && it < params.max_iterations) {
-    a.apply(p, q);
-    const double pq = dot(p, q);
+    const double pq = a.apply_dot(w.p, w.q);
     if (!(pq > 0)) break;  // A not positive definite along p (or breakdown): stop, report
     const double alpha = rz / pq;
-    // One sweep updates x, r, z and sums r.z and r.r: the vectors are read once per iteration
-    // instead of three times. Same split as dot(), so the sums are as deterministic.
-    const Dots2 sums = deterministic_sum(n, Dots2{}, [&](std::size_t i) {
-      x[i] += alpha * p[i];
-      r[i] -= alpha * q[i];
-      z[i] = inv_diag[i] * r[i];
-      return Dots2{r[i] * z[i], r[i] * r[i]};
+    for_chunks(ch, [&](std::size_t c, std::size_t f, std::size_t l) {
+      double z[kChunkTarget];
+      double sz = 0, sr = 0;
+      for (std::size_t i = f; i < l; ++i) {
+        x[i] += alpha * p[i];
+        r[i] -= alpha * q[i];
+        sr += r[i] * r[i];
+      }
+      m.apply(f, l, r, z);
+      for (std::size_t i = f; i < l; ++i) sz += r[i] * z[i - f];
+      part[c] = sz, part[ch.count + c] = sr;
     });
-    const double beta = sums.rz / rz;
-    rz = sums.rz;
-    for_each_index(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
-    rnorm = std::sqrt(sums.rr);
+    const double rz_next = sum_in_order(part, ch.count);
+    const double beta = rz_next / rz;
+    rz = rz_next;
+    rnorm = std::sqrt(sum_in_order(part + ch.count, ch.count));
+    for_chunks(ch, [&](std::size_t, std::size_t f, std::size_t l) {
+      double z[kChunkTarget];
+      m.apply(f, l, r, z);
+      for (std::size_t i = f; i < l; ++i) p[i] = z[i - f] + beta * p[i];
+    });
     if (++it % 16 == 0) progress_tick();
   }
   result.iterations = it;
   result.relative_residual = rnorm / bnorm;
   result.converged = rnorm <= target;
   return result;
+}
+
+PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
+                    std::span<double> x, const PcgParams& params, PcgWorkspace* workspace) {
+  HEXFLOW_ASSERT(inv_diag.size() == a.size());
+  return solve_pcg(a, JacobiPreconditioner(inv_diag), b, x, params, workspace);
 }
 
 }  // namespace hexflow::kernels

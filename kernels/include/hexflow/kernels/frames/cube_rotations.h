@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdint>
 
+#include "hexflow/engine/cell_tables.h"
+
 namespace hexflow::kernels {
 
 /// A cube rotation by its index 0..23; index 0 is the identity. As a matrix,
@@ -36,5 +38,19 @@ struct CubeRotation {
 /// of the 6 permutations the signs follow the entries (the smallest one flipped when the
 /// determinant would be -1); ties go to the lowest index, so the result is deterministic.
 CubeRotation closest_cube_rotation(const Eigen::Matrix3d& m);
+
+/// Paper Definition 2: the frame field turns around triangle abc when R_ab R_bc R_ca != I.
+inline bool turns_around(CubeRotation r_ab, CubeRotation r_bc, CubeRotation r_ca) {
+  return !(r_ab * r_bc * r_ca == CubeRotation::identity());
+}
+
+/// A tet is FF-singular when the field turns around one of its facets; rotation(a, b) gives
+/// R_ab for local corners a != b (the frame stage and the edge-based classifier both use this).
+template <class RotationOf>
+bool tet_is_ff_singular(RotationOf&& rotation) {
+  for (const auto& f : kTetFacetVerts)
+    if (turns_around(rotation(f[0], f[1]), rotation(f[1], f[2]), rotation(f[2], f[0]))) return true;
+  return false;
+}
 
 }  // namespace hexflow::kernels

@@ -1,8 +1,10 @@
-/// Jacobi-preconditioned conjugate gradients on oneTBB, bitwise reproducible at any thread
-/// count (dot products are fixed-block deterministic reductions; updates are element-wise).
+/// Preconditioned conjugate gradients on oneTBB (Jacobi or any block-diagonal preconditioner),
+/// bitwise reproducible at any thread count (sums over fixed chunks added in a fixed order;
+/// updates are element-wise). The frame field, the curl correction and PGP all solve with it.
 #pragma once
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "hexflow/engine/sparse.h"
 
@@ -14,6 +16,30 @@ class LinearOperator {
   virtual ~LinearOperator() = default;
   virtual std::size_t size() const = 0;
   virtual void apply(std::span<const double> x, std::span<double> y) const = 0;
+  /// y = A x, returning x . y bitwise identically at any thread count. The default is apply()
+  /// then dot(); an operator that sums while it writes y saves CG a pass over two vectors.
+  virtual double apply_dot(std::span<const double> x, std::span<double> y) const;
+};
+
+/// z = M^-1 r for a block-diagonal M with blocks of block() unknowns.
+class Preconditioner {
+ public:
+  virtual ~Preconditioner() = default;
+  virtual std::size_t block() const { return 1; }
+  /// z[i - first] = (M^-1 r)[i] for first <= i < last; first and last are multiples of block().
+  virtual void apply(std::size_t first, std::size_t last, const double* r, double* z) const = 0;
+};
+
+/// M = diag(A), given as its inverse.
+class JacobiPreconditioner final : public Preconditioner {
+ public:
+  explicit JacobiPreconditioner(std::span<const double> inv_diag) : inv_diag_(inv_diag) {}
+  void apply(std::size_t first, std::size_t last, const double* r, double* z) const override {
+    for (std::size_t i = first; i < last; ++i) z[i - first] = inv_diag_[i] * r[i];
+  }
+
+ private:
+  std::span<const double> inv_diag_;
 };
 
 /// A CSR matrix acting on `block` interleaved right-hand sides: x[block * j + c] is entry j of
@@ -49,10 +75,18 @@ struct PcgResult {
 
 /// Scratch vectors of a solve, kept between solves of the same size to avoid reallocating.
 struct PcgWorkspace {
-  std::vector<double> r, z, p, q;
+  std::vector<double> r, p, q, partial;
 };
 
-/// Solves A x = b from the initial x, with the preconditioner x -> inv_diag .* x.
+/// Solves A x = b from the initial x to |b - A x| <= tolerance |b| (recurrence residual). Three
+/// passes per iteration: q = A p with p . q; x, r updated with r . r and r . z; p = z + beta p.
+/// z = M^-1 r is recomputed per fixed chunk in the last two passes instead of being stored (for
+/// a block preconditioner that reads less than a stored z would), and the chunks' partial sums
+/// are added in chunk order: bitwise identical at any thread count.
+PcgResult solve_pcg(const LinearOperator& a, const Preconditioner& m, std::span<const double> b, std::span<double> x,
+                    const PcgParams& params, PcgWorkspace* workspace = nullptr);
+
+/// The same with the Jacobi preconditioner x -> inv_diag .* x.
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
                     std::span<double> x, const PcgParams& params, PcgWorkspace* workspace = nullptr);
 
