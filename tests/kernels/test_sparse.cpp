@@ -2,6 +2,7 @@
 #include <oneapi/tbb/global_control.h>
 
 #include <Eigen/Sparse>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <random>
 
@@ -109,6 +110,64 @@ TEST(Pcg, MatchesEigenCholesky) {
   for (double& d : inv) d = 1 / d;
   const PcgResult r = solve_pcg(CsrOperator(a), inv, b, x, {1e-14, 5000});
   EXPECT_TRUE(r.converged);
+  for (index_t i = 0; i < n; ++i) EXPECT_NEAR(x[i], ref[i], 1e-10 * std::max(1.0, std::abs(ref[i])));
+}
+
+// M^-1 from the exact inverses of A's diagonal 3x3 blocks.
+class Block3Inverse final : public Preconditioner {
+ public:
+  explicit Block3Inverse(const Eigen::SparseMatrix<double>& a) {
+    for (Eigen::Index k = 0; k < a.rows(); k += 3) {
+      Eigen::Matrix3d block;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) block(i, j) = a.coeff(k + i, k + j);
+      inv_.push_back(block.inverse());
+    }
+  }
+  std::size_t block() const override { return 3; }
+  void apply(std::size_t first, std::size_t last, const double* r, double* z) const override {
+    EXPECT_EQ(first % 3, 0u);
+    EXPECT_EQ(last % 3, 0u);
+    for (std::size_t k = first; k < last; k += 3)
+      Eigen::Map<Eigen::Vector3d>(z + (k - first)) = inv_[k / 3] * Eigen::Map<const Eigen::Vector3d>(r + k);
+  }
+
+ private:
+  std::vector<Eigen::Matrix3d> inv_;
+};
+
+TEST(Pcg, BlockPreconditionerMatchesEigenAndSavesIterations) {
+  // Strong couplings inside each 3x3 block, weak between blocks: what block Jacobi is for.
+  // 3 * 3000 unknowns span several CG chunks, the last one partial.
+  const index_t n = 9000;
+  std::vector<Triplet> t = spd_triplets(11, n);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> w(5.0, 20.0);
+  for (index_t k = 0; k < n; k += 3)
+    for (index_t i = k; i < k + 3; ++i)
+      for (index_t j = i + 1; j < k + 3; ++j) {
+        const double x = w(rng);
+        t.insert(t.end(), {{i, i, x}, {j, j, x}, {i, j, -x}, {j, i, -x}});
+      }
+  const CsrMatrix a = assemble_csr(n, n, t);
+  const Eigen::SparseMatrix<double> e = to_eigen(n, n, t);
+  std::vector<double> b(n);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (double& x : b) x = u(rng);
+  // Eigen's own CG as the reference (a Cholesky of this random graph fills in too much).
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg(e);
+  cg.setTolerance(1e-15);
+  cg.setMaxIterations(20000);
+  const Eigen::VectorXd ref = cg.solve(Eigen::Map<Eigen::VectorXd>(b.data(), n));
+  ASSERT_EQ(cg.info(), Eigen::Success);
+
+  std::vector<double> x(n, 0.0), xj(n, 0.0), inv = diagonal(a);
+  for (double& d : inv) d = 1 / d;
+  const PcgResult rb = solve_pcg(CsrOperator(a), Block3Inverse(e), b, x, {1e-13, 5000});
+  const PcgResult rj = solve_pcg(CsrOperator(a), inv, b, xj, {1e-13, 5000});
+  EXPECT_TRUE(rb.converged);
+  EXPECT_TRUE(rj.converged);
+  EXPECT_LT(rb.iterations, rj.iterations);
   for (index_t i = 0; i < n; ++i) EXPECT_NEAR(x[i], ref[i], 1e-10 * std::max(1.0, std::abs(ref[i])));
 }
 
