@@ -20,7 +20,7 @@ namespace hexflow::apps {
 namespace {
 struct MeshArgs {
   std::string in, out, report, size_field, dump;
-  double size = 0, gamma = 0.35, epsilon = 0.2;
+  double size = 0, gamma = 0.35, epsilon = 0.2, curl_tolerance = 1e-3;
   std::uint64_t max_memory = 0;
   bool no_curl = false, no_prisms = false, no_pyramids = false, quiet = false, force = false;
 };
@@ -32,6 +32,7 @@ nlohmann::json options_json(const MeshArgs& a) {
           {"size_field", a.size_field},
           {"gamma", a.gamma},
           {"curl_correction", !a.no_curl},
+          {"curl_tolerance", a.curl_tolerance},
           {"epsilon", a.epsilon},
           {"prisms", !a.no_prisms},
           {"pyramids", !a.no_pyramids},
@@ -76,6 +77,7 @@ int mesh(const MeshArgs& a, Streams io) {
   o.size_field = a.size_field;
   o.pointset.gamma = a.gamma;
   o.pointset.curl_correction = !a.no_curl;
+  o.pointset.curl_tolerance = a.curl_tolerance;
   o.epsilon = a.epsilon;
   o.recombine.prisms = !a.no_prisms;
   o.recombine.pyramids = !a.no_pyramids;
@@ -115,6 +117,7 @@ Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_option("--gamma", a->gamma, "Curl-correction clamp |c_ij| <= gamma |g_ij| (default 0.35)")
       ->check(number_in(0.0, 1e6));
   cmd->add_flag("--no-curl-correction", a->no_curl, "Skip the curl correction");
+  add_curl_tolerance_option(*cmd, a->curl_tolerance);
   cmd->add_option("--epsilon", a->epsilon, "Boundary Hausdorff target, x the target size (default 0.2)")
       ->check(number_in(1e-3, 10.0));
   cmd->add_flag("--no-prisms", a->no_prisms, "Do not recombine prisms");

@@ -20,7 +20,7 @@ namespace hexflow::apps {
 namespace {
 struct PointsArgs {
   std::string in, out, report, size_field;
-  double size = 0, gamma = 0.35;
+  double size = 0, gamma = 0.35, curl_tolerance = 1e-3;
   bool no_curl = false, force = false;
 };
 
@@ -38,6 +38,7 @@ int points(const PointsArgs& a, Streams io) {
   graph::PointSetOptions po;
   po.gamma = a.gamma;
   po.curl_correction = !a.no_curl;
+  po.curl_tolerance = a.curl_tolerance;
   po.compare_without_curl = !a.no_curl && !a.report.empty();  // the report gives both counts
   const kernels::FrameInput frames{fs.field.rotation, fs.field.size};
   const graph::PointSetStage ps =
@@ -92,6 +93,7 @@ Action add_points_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_option("--gamma", a->gamma, "Curl-correction clamp: |c_ij| <= gamma |g_ij| (default 0.35)")
       ->check(number_in(0.0, 1e6));
   cmd->add_flag("--no-curl-correction", a->no_curl, "Skip the curl correction");
+  add_curl_tolerance_option(*cmd, a->curl_tolerance);
   cmd->add_option("--report", a->report, "Write counts, residuals and times as JSON");
   cmd->add_flag("--force", a->force, "Overwrite outputs that exist");
   add_threads_option(*cmd, common);

@@ -207,6 +207,8 @@ TEST_F(Cli, PointsOnABoxAreItsLattice) {
   EXPECT_NE(vtu.find("NumberOfPoints=\"225\" NumberOfCells=\"225\""), std::string::npos);
   EXPECT_NE(vtu.find("Name=\"on_boundary\""), std::string::npos);
   expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--gamma", "-1"}), 2, "gamma");
+  expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--curl-tolerance", "0"}), 2, "curl-tolerance");
+  expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--curl-tolerance", "nan"}), 2, "curl-tolerance");
 }
 
 TEST_F(Cli, FramesSizeFieldErrors) {

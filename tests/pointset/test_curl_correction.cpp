@@ -107,6 +107,23 @@ TEST(CurlCorrection, IsTheMinimumNormSolutionOfTheConstraints) {
   EXPECT_LT((a * (g + c)).norm(), 1e-8 * (a * g).norm());
 }
 
+TEST(CurlCorrection, StopsAtTheRequestedResidual) {
+  // --curl-tolerance: a looser solve stops earlier, and its residual |A (g + c)| / |A g| (the
+  // one CG's recurrence tracks) is within the tolerance asked for.
+  const CurlCase s = noisy_grid();
+  kernels::CurlCorrectionParams p;
+  p.gamma = 1e9;
+  int previous = 0;
+  for (double tol : {1e-1, 1e-3, 1e-6}) {
+    p.tolerance = tol;
+    const auto r = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+    ASSERT_TRUE(r.converged) << tol;
+    EXPECT_LE(r.residual_solved, tol * (1 + 1e-6)) << tol;
+    EXPECT_GT(r.iterations, previous) << tol;
+    previous = r.iterations;
+  }
+}
+
 TEST(CurlCorrection, GammaClampsEachEdge) {
   const CurlCase s = noisy_grid();
   kernels::CurlCorrectionParams p;

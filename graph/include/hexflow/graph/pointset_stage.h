@@ -17,6 +17,8 @@ namespace hexflow::graph {
 struct PointSetOptions {
   double gamma = 0.35;          ///< curl-correction clamp (paper default); 0 disables it
   bool curl_correction = true;  ///< --no-curl-correction
+  /// --curl-tolerance: relative residual of the curl-correction solve (kernels::CurlCorrectionParams).
+  double curl_tolerance = kernels::CurlCorrectionParams{}.tolerance;
   kernels::PgpParams pgp;
   kernels::ExtractionParams extraction;
   /// Also solve PGP on the uncorrected g, to report the PGP-singular tets without correction
