@@ -136,6 +136,33 @@ TEST(RecombineTemplates, RootLabellingsAreOnePerSymmetryOrbit) {
   EXPECT_EQ(templates(CellType::Hex)[0].root_labellings.size(), 1u);
 }
 
+TEST(RecombineTemplates, EveryQuadCornerIsTestedOnceAsSoonAsItsLabelsAreKnown) {
+  for (CellType type : {CellType::Hex, CellType::Prism, CellType::Pyramid})
+    for (const auto& t : templates(type)) {
+      std::multiset<std::array<std::uint8_t, 3>> all, tested;
+      for (const auto& q : kernels::quad_faces(type))
+        for (std::size_t k = 0; k < 4; ++k) all.insert({q[k], q[(k + 1) % 4], q[(k + 3) % 4]});
+      int known = 0;
+      for (std::uint8_t l : t.rep.tets[0]) known |= 1 << l;
+      auto check = [&](const std::vector<std::array<std::uint8_t, 3>>& corners, int before, int after) {
+        for (const auto& c : corners) {
+          const int m = (1 << c[0]) | (1 << c[1]) | (1 << c[2]);
+          EXPECT_EQ(after & m, m) << t.name;   // known here
+          EXPECT_NE(before & m, m) << t.name;  // and not earlier
+          tested.insert(c);
+        }
+      };
+      check(t.root_corners, 0, known);
+      ASSERT_EQ(t.step_corners.size(), t.steps.size()) << t.name;
+      for (std::size_t s = 0; s < t.steps.size(); ++s) {
+        const int before = known;
+        if (t.steps[s].tree) known |= 1 << t.steps[s].apex;
+        check(t.step_corners[s], before, known);
+      }
+      EXPECT_EQ(tested, all) << t.name;
+    }
+}
+
 TEST(RecombineTemplates, PrismAndPyramid) {
   const auto prisms = kernels::enumerate_decompositions(CellType::Prism);
   EXPECT_EQ(prisms.size(), 6u);

@@ -73,15 +73,16 @@ struct Matcher {
   const TetAdjacency& adj;
   const RecombineParams& params;
   double max_dev;  // radians
-  double cos_bound;  // sin(max_dev) plus slack: see root_corners_plausible
+  double cos_bound;  // sin(max_dev) plus slack: see corners_plausible
 
-  // The quad corners that the labelled root spans, against the angle bound that finish() applies
-  // to every quad corner: a labelling whose root already has a corner off by more cannot match,
-  // so its walk is skipped. |angle - 90 deg| > max_dev <=> |cos| > sin(max_dev); the slack keeps
-  // this on the safe side of finish()'s acos (it only skips what finish() would reject).
-  bool root_corners_plausible(const Template& tp, const std::array<index_t, 8>& phi) const {
+  // Quad corners whose labels are all known (the root's before the walk, then each step's), against
+  // the angle bound that finish() applies to every quad corner: a labelling with a corner off by
+  // more cannot match, so its walk stops there. |angle - 90 deg| > max_dev <=> |cos| >
+  // sin(max_dev); the slack keeps this on the safe side of finish()'s acos (it only drops what
+  // finish() would reject; the mirror finish() may apply maps quad corners to quad corners).
+  bool corners_plausible(const std::vector<std::array<std::uint8_t, 3>>& corners, const std::array<index_t, 8>& phi) const {
     if (!(max_dev < std::numbers::pi / 2)) return true;
-    for (const auto& c : tp.root_corners) {
+    for (const auto& c : corners) {
       const Vec3& p = mesh.points[phi[c[0]]];
       const Vec3 u = mesh.points[phi[c[1]]] - p, v = mesh.points[phi[c[2]]] - p;
       const double nu = u.norm(), nv = v.norm();
@@ -110,10 +111,11 @@ struct Matcher {
       std::array<TetId, 7> node{};
       node[0] = root;
       for (int k = 0; k < 4; ++k) phi[tp.rep.tets[0][static_cast<std::size_t>(k)]] = rt[perm[static_cast<std::size_t>(k)]];
-      if (!root_corners_plausible(tp, phi)) continue;
+      if (!corners_plausible(tp.root_corners, phi)) continue;
       std::uint32_t glued = 0;  // bitfield over node facets 4*i+lf: set when the facet is inside H
       bool ok = true;
-      for (const WalkStep& s : tp.steps) {
+      for (std::size_t si = 0; si < tp.steps.size(); ++si) {
+        const WalkStep& s = tp.steps[si];
         const TetId a = node[s.from];
         const int lf = local_index(mesh.tets[a], phi[s.opposite]);
         index_t apex = kInvalid;
@@ -127,6 +129,7 @@ struct Matcher {
             // Injectivity: a new label must reach a vertex not yet in the image of phi.
             if (std::find(phi.begin(), phi.end(), apex) != phi.end()) { ok = false; break; }
             phi[s.apex] = apex;
+            if (!corners_plausible(tp.step_corners[si], phi)) { ok = false; break; }
           } else if (phi[s.apex] != apex) { ok = false; break; }
           node[s.to] = b;
         } else if (node[s.to] != b) { ok = false; break; }

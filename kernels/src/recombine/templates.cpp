@@ -263,13 +263,26 @@ Template compile(CellType type, const Decomposition& rep, const std::vector<bool
   tp.rep.num_slivers = rep.num_slivers;
   tp.root_orbit = root_orbit(type, tp.rep.tets);
   tp.root_labellings = root_labellings(type, tp.rep.tets);
-  const int root_mask = label_mask(tp.rep.tets[0]);
+  // Each quad corner goes to the first point of the walk where its three labels are known.
+  int known = label_mask(tp.rep.tets[0]);
+  std::vector<std::array<std::uint8_t, 3>> corners;
   for (const auto& q : quad_faces(type))
-    for (std::size_t k = 0; k < 4; ++k) {
-      const std::array<std::uint8_t, 3> c = {q[k], q[(k + 1) % 4], q[(k + 3) % 4]};
-      if (((1 << c[0]) | (1 << c[1]) | (1 << c[2])) == (root_mask & ((1 << c[0]) | (1 << c[1]) | (1 << c[2]))))
-        tp.root_corners.push_back(c);
-    }
+    for (std::size_t k = 0; k < 4; ++k) corners.push_back({q[k], q[(k + 1) % 4], q[(k + 3) % 4]});
+  auto take_known = [&](std::vector<std::array<std::uint8_t, 3>>& into) {
+    std::erase_if(corners, [&](const std::array<std::uint8_t, 3>& c) {
+      const int m = (1 << c[0]) | (1 << c[1]) | (1 << c[2]);
+      if ((known & m) != m) return false;
+      into.push_back(c);
+      return true;
+    });
+  };
+  take_known(tp.root_corners);
+  tp.step_corners.resize(tp.steps.size());
+  for (std::size_t s = 0; s < tp.steps.size(); ++s) {
+    if (tp.steps[s].tree) known |= 1 << tp.steps[s].apex;
+    take_known(tp.step_corners[s]);
+  }
+  HEXFLOW_ASSERT(corners.empty());
   const auto qf = quad_faces(type);
   for (std::size_t q = 0; q < qf.size(); ++q) {
     const auto& v = qf[q];

@@ -70,6 +70,10 @@ struct Template {
   /// Quad-face corners the root alone spans: (corner, its two neighbours in the face). Their
   /// angles are known once the root is labelled, before any walk.
   std::vector<std::array<std::uint8_t, 3>> root_corners;
+  /// Per step: the quad-face corners whose last label that step's apex is (empty where the step
+  /// labels nothing new), so the walk tests each angle as soon as it is known. With root_corners,
+  /// every corner of every quad face exactly once.
+  std::vector<std::vector<std::array<std::uint8_t, 3>>> step_corners;
 };
 
 /// The template classes of a cell type, ordered by (tet count, instances descending,
