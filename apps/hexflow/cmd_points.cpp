@@ -51,6 +51,7 @@ int points(const PointsArgs& a, Streams io) {
   if (!a.report.empty()) {
     nlohmann::json j = point_set_json(ps);
     j["input"] = {{"vertices", fs.input.mesh.points.size()}, {"tets", fs.input.mesh.tets.size()}};
+    j["curl_correction"]["tolerance"] = a.curl_tolerance;
     j["singularities"]["pgp_singular_tets_without_curl_correction"] =
         a.no_curl ? nlohmann::json(ps.pgp_singular_tets) : nlohmann::json(ps.pgp_singular_tets_without_curl);
     j["timings_s"] = {{"tet_input", fs.input.seconds},         {"frame_field", fs.seconds_frame_field},

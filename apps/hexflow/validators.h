@@ -41,7 +41,7 @@ inline CLI::Validator number_in(double lo, double hi) {
 inline void add_curl_tolerance_option(CLI::App& cmd, double& value) {
   cmd.add_option("--curl-tolerance", value,
                  "Relative residual of the curl-correction solve (default 1e-3; 1e-2 takes half the time for "
-                 "slightly fewer hexes, see bench/RESULTS.md)")
+                 "a hex ratio about 0.5 points lower, see bench/RESULTS.md)")
       ->check(number_in(1e-12, 0.5));
 }
 

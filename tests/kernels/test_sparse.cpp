@@ -169,6 +169,17 @@ TEST(Pcg, BlockPreconditionerMatchesEigenAndSavesIterations) {
   EXPECT_TRUE(rj.converged);
   EXPECT_LT(rb.iterations, rj.iterations);
   for (index_t i = 0; i < n; ++i) EXPECT_NEAR(x[i], ref[i], 1e-10 * std::max(1.0, std::abs(ref[i])));
+  // The same bits at 1 and 2 threads (three chunks of 4095 unknowns, the last one partial).
+  std::vector<double> x1(n, 0.0), x2(n, 0.0);
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 1);
+    solve_pcg(CsrOperator(a), Block3Inverse(e), b, x1, {1e-13, 5000});
+  }
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 2);
+    solve_pcg(CsrOperator(a), Block3Inverse(e), b, x2, {1e-13, 5000});
+  }
+  EXPECT_EQ(x1, x2);
 }
 
 TEST(Pcg, BlockOperatorSolvesEachColumn) {

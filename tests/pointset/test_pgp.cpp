@@ -75,7 +75,8 @@ TEST(Pgp, CubeSymmetryOfTheFramesDoesNotChangeTheParameterization) {
 
 // Dense reference: the rows of eq. (5) written out, the locked unknowns eliminated, the normal
 // equations solved by Eigen's LDLT; u from atan2.
-std::vector<Vec3> reference_u(const Field& f, const kernels::EdgeTransport& t, const std::vector<std::uint8_t>& locked) {
+std::vector<Vec3> reference_u(const Field& f, const kernels::EdgeTransport& t, const std::vector<std::uint8_t>& locked,
+                              bool single_precision_coefficients) {
   const std::size_t n = 3 * f.mesh.points.size();
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(6 * f.edges.edges.size()), static_cast<Eigen::Index>(2 * n));
   Eigen::Index row = 0;
@@ -84,9 +85,11 @@ std::vector<Vec3> reference_u(const Field& f, const kernels::EdgeTransport& t, c
     for (int d = 0; d < 3; ++d) {
       const int r = t.rotation[e].perm()[static_cast<std::size_t>(d)];
       const double s = t.rotation[e].sign()[static_cast<std::size_t>(d)];
-      // The kernel stores cos and sin in single precision (pgp.cpp, Coupling): so does the reference.
+      // The kernel stores cos and sin in single precision (pgp.cpp, Coupling): the reference can
+      // round them too (the same system), or not (what the rounding costs).
       const double th = 2 * std::numbers::pi * t.gradient[e][d];
-      const double c = static_cast<float>(std::cos(th)), sn = static_cast<float>(std::sin(th));
+      double c = std::cos(th), sn = std::sin(th);
+      if (single_precision_coefficients) c = static_cast<float>(c), sn = static_cast<float>(sn);
       const Eigen::Index ai = 2 * (3 * i + d), bi = ai + 1, aj = 2 * (3 * j + r), bj = aj + 1;
       a(row, ai) = c;
       a(row, bi) = -sn;
@@ -151,9 +154,13 @@ TEST(Pgp, MatchesDenseEigenLeastSquares) {
   for (auto l : locked) nlocked += l;
   ASSERT_EQ(r.locked_unknowns, nlocked);
   ASSERT_EQ(r.component_locks, 0u);
-  const std::vector<Vec3> ref = reference_u(f, t, locked);
+  const std::vector<Vec3> ref = reference_u(f, t, locked, true);
   for (std::size_t v = 0; v < ref.size(); ++v)
     for (int d = 0; d < 3; ++d) EXPECT_NEAR(wrap(r.u[v][d] - ref[v][d]), 0, 1e-8) << "vertex " << v << " axis " << d;
+  // Against the double-precision system: the rounding moves u by far less than 1e-5 periods.
+  const std::vector<Vec3> exact = reference_u(f, t, locked, false);
+  for (std::size_t v = 0; v < exact.size(); ++v)
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(wrap(r.u[v][d] - exact[v][d]), 0, 1e-5) << "vertex " << v << " axis " << d;
   // t_ij is the rounding of the edge relation.
   for (EdgeId e = 0; e < f.edges.num_edges(); ++e) {
     const auto [i, j] = f.edges.edges[e];

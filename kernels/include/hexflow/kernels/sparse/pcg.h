@@ -10,7 +10,8 @@
 
 namespace hexflow::kernels {
 
-/// y = A x for a symmetric positive definite A of size() rows.
+/// y = A x for a symmetric positive definite A of size() rows. An operator may keep scratch
+/// space, so one object serves one solve at a time (the products themselves run in parallel).
 class LinearOperator {
  public:
   virtual ~LinearOperator() = default;
@@ -79,7 +80,8 @@ struct PcgWorkspace {
 };
 
 /// Solves A x = b from the initial x to |b - A x| <= tolerance |b| (recurrence residual). Three
-/// passes per iteration: q = A p with p . q; x, r updated with r . r and r . z; p = z + beta p.
+/// passes per iteration: q = A p with p . q (two where the operator has no fused apply_dot);
+/// x, r updated with r . r and r . z; p = z + beta p.
 /// z = M^-1 r is recomputed per fixed chunk in the last two passes instead of being stored (for
 /// a block preconditioner that reads less than a stored z would), and the chunks' partial sums
 /// are added in chunk order: bitwise identical at any thread count.
