@@ -13,12 +13,10 @@
 #pragma once
 #include <oneapi/tbb/parallel_for.h>
 
-#include <cmath>
+#include <algorithm>
 #include <span>
 #include <vector>
 
-#include "hexflow/engine/errors.h"
-#include "hexflow/engine/progress.h"
 #include "hexflow/kernels/frames/sh_l4.h"
 #include "hexflow/kernels/sparse/pcg.h"
 
