@@ -221,6 +221,54 @@ TEST(Pcg, BitwiseIdenticalAtOneAndTwoThreads) {
   EXPECT_EQ(x1, x2);
 }
 
+// A CSR matrix on single-precision directions, the products summed in double.
+class FloatCsrOperator final : public LinearOperatorOf<float> {
+ public:
+  explicit FloatCsrOperator(const CsrMatrix& a) : a_(a) {}
+  std::size_t size() const override { return a_.rows; }
+  void apply(std::span<const float> x, std::span<float> y) const override {
+    for (std::size_t r = 0; r < a_.rows; ++r) {
+      double acc = 0;
+      for (std::size_t k = a_.row_ptr[r]; k < a_.row_ptr[r + 1]; ++k) acc += a_.val[k] * double{x[a_.col[k]]};
+      y[r] = static_cast<float>(acc);
+    }
+  }
+
+ private:
+  const CsrMatrix& a_;
+};
+
+TEST(Pcg, FloatDirectionsReachAModerateToleranceAgainstTheTrueResidual) {
+  const index_t n = 20000;
+  const CsrMatrix a = assemble_csr(n, n, spd_triplets(9, n));
+  std::vector<double> b(n), inv = diagonal(a);
+  for (index_t i = 0; i < n; ++i) b[i] = std::cos(0.01 * i);
+  for (double& d : inv) d = 1 / d;
+  std::vector<double> xd(n, 0.0), xf(n, 0.0);
+  const PcgResult rd = solve_pcg(CsrOperator(a), inv, b, xd, {1e-4, 5000});
+  const PcgResult rf = solve_pcg(FloatCsrOperator(a), JacobiPreconditioner(inv), b, xf, {1e-4, 5000});
+  ASSERT_TRUE(rd.converged);
+  ASSERT_TRUE(rf.converged);
+  EXPECT_LE(rf.iterations, rd.iterations + rd.iterations / 10 + 2);
+  // The true residual, in double, meets the tolerance too: the recurrence did not drift.
+  std::vector<double> ax(n);
+  multiply(a, xf, ax);
+  double rr = 0, bb = 0;
+  for (index_t i = 0; i < n; ++i) rr += (b[i] - ax[i]) * (b[i] - ax[i]), bb += b[i] * b[i];
+  EXPECT_LT(std::sqrt(rr / bb), 1.05e-4);
+  // A nonzero initial guess is rounded to float first, and the solve is deterministic.
+  std::vector<double> x1(n, 1.0 / 3.0), x2(n, 1.0 / 3.0);
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 1);
+    EXPECT_TRUE(solve_pcg(FloatCsrOperator(a), JacobiPreconditioner(inv), b, x1, {1e-4, 5000}).converged);
+  }
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 2);
+    EXPECT_TRUE(solve_pcg(FloatCsrOperator(a), JacobiPreconditioner(inv), b, x2, {1e-4, 5000}).converged);
+  }
+  EXPECT_EQ(x1, x2);
+}
+
 TEST(Pcg, ZeroRightHandSideGivesZero) {
   const CsrMatrix a = assemble_csr(3, 3, std::vector<Triplet>{{0, 0, 1}, {1, 1, 1}, {2, 2, 1}});
   std::vector<double> b(3, 0.0), x = {1, 2, 3}, inv(3, 1.0);

@@ -94,35 +94,59 @@ class ConstraintMatrix {
   std::size_t column(EdgeId e) const { return col_of_edge_[e]; }
 
   // y = A x, x of 3 per column block.
-  void apply(std::span<const double> x, std::span<double> y) const {
+  void apply(std::span<const double> x, std::span<double> y) const { apply_dot<double>(x, y, {}); }
+
+  // y = A x (in double, stored as T); with w (of rows() entries) given, returns w . y, summed per
+  // fixed block of rows in block order (bitwise identical at any thread count): CG's
+  // p . A A^T p without a pass more.
+  template <class T>
+  double apply_dot(std::span<const T> x, std::span<T> y, std::span<const T> w) const {
     const auto& rot = rotations();
-    oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
-      for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
-        const double* x0 = &x[3 * std::size_t{tri_cols_[k][0]}];
-        const double* x1 = &x[3 * std::size_t{tri_cols_[k][1]}];
-        const double* x2 = &x[3 * std::size_t{tri_cols_[k][2]}];
-        const SignedPermutation& r = rot[tri_rot_[k]];
-        for (int d = 0; d < 3; ++d) y[3 * k + d] = x0[d] + r.sign[d] * x1[r.perm[d]] - x2[d];
+    const std::size_t nblk = (num_tris_ + kTriBlock - 1) / kTriBlock;
+    partial_.resize(nblk + 1);
+    oneapi::tbb::parallel_for(Range(0, nblk, 1), [&](const Range& rb) {
+      for (std::size_t blk = rb.begin(); blk != rb.end(); ++blk) {
+        double acc = 0;
+        const std::size_t last = std::min(num_tris_, (blk + 1) * kTriBlock);
+        for (std::size_t k = blk * kTriBlock; k != last; ++k) {
+          const T* x0 = &x[3 * std::size_t{tri_cols_[k][0]}];
+          const T* x1 = &x[3 * std::size_t{tri_cols_[k][1]}];
+          const T* x2 = &x[3 * std::size_t{tri_cols_[k][2]}];
+          const SignedPermutation& r = rot[tri_rot_[k]];
+          for (int d = 0; d < 3; ++d)
+            y[3 * k + d] = static_cast<T>(double{x0[d]} + r.sign[d] * double{x1[r.perm[d]]} - double{x2[d]});
+          if (!w.empty())
+            for (int d = 0; d < 3; ++d) acc += double{w[3 * k + d]} * double{y[3 * k + d]};
+        }
+        partial_[blk] = acc;
       }
     });
     const std::size_t base = closure_rows();
-    oneapi::tbb::parallel_for(Range(0, boundary_.size(), kGrainCheap), [&](const Range& rr) {
-      for (std::size_t b = rr.begin(); b != rr.end(); ++b) y[base + b] = x[3 * boundary_[b].edge + boundary_[b].axis];
-    });
+    double acc = 0;  // the boundary rows: few, summed in one sequential pass
+    for (std::size_t b = 0; b < boundary_.size(); ++b) {
+      y[base + b] = x[3 * boundary_[b].edge + boundary_[b].axis];
+      if (!w.empty()) acc += double{w[base + b]} * double{y[base + b]};
+    }
+    partial_[nblk] = acc;
+    double sum = 0;
+    for (double v : partial_) sum += v;
+    return sum;
   }
 
-  // x = A^T y: a gather per column block over its incidences, in a fixed order (deterministic).
-  void apply_transpose(std::span<const double> y, std::span<double> x) const {
+  // x = A^T y: a gather per column block over its incidences, in a fixed order (deterministic);
+  // summed in double, stored as T.
+  template <class T>
+  void apply_transpose(std::span<const T> y, std::span<T> x) const {
     const auto& ops = transpose_ops();
     oneapi::tbb::parallel_for(Range(0, num_edges_, kGrainCheap), [&](const Range& rr) {
       for (std::size_t e = rr.begin(); e != rr.end(); ++e) {
         double acc[3] = {0, 0, 0};
         for (std::size_t k = ptr_[e]; k != ptr_[e + 1]; ++k) {
-          const double* yt = &y[row_[k]];
+          const T* yt = &y[row_[k]];
           const SignedPermutation& t = ops[op_[k]];
-          for (int d = 0; d < 3; ++d) acc[d] += t.sign[d] * yt[t.perm[d]];
+          for (int d = 0; d < 3; ++d) acc[d] += t.sign[d] * double{yt[t.perm[d]]};
         }
-        for (int d = 0; d < 3; ++d) x[3 * e + d] = acc[d];
+        for (int d = 0; d < 3; ++d) x[3 * e + d] = static_cast<T>(acc[d]);
       }
     });
   }
@@ -208,22 +232,48 @@ class ConstraintMatrix {
   std::vector<std::size_t> ptr_;
   std::vector<std::uint32_t> row_;  // first row of the incidence
   std::vector<std::uint8_t> op_;    // index into transpose_ops()
+  static constexpr std::size_t kTriBlock = 1024;  // triangles per partial sum of apply_dot
+  mutable std::vector<double> partial_;
 };
 
-// y -> A A^T y.
-class NormalOperator final : public LinearOperator {
+// diag(A A^T)^-1 without a stored diagonal: closure rows have three +-1 entries on distinct
+// edges (3), boundary rows a unit one (1); CG applies it twice per iteration.
+class NormalJacobi final : public Preconditioner {
+ public:
+  explicit NormalJacobi(std::size_t closure_rows) : closure_rows_(closure_rows) {}
+  void apply(std::size_t first, std::size_t last, const double* r, double* z) const override {
+    const std::size_t split = std::clamp(closure_rows_, first, last);
+    for (std::size_t i = first; i < split; ++i) z[i - first] = kThird * r[i];
+    for (std::size_t i = split; i < last; ++i) z[i - first] = r[i];
+  }
+
+ private:
+  static constexpr double kThird = 1.0 / 3.0;
+  std::size_t closure_rows_;
+};
+
+// y -> A A^T y on vectors of T. The two gathers are what the solve waits on; single precision
+// halves the bytes they pull (1 M-tet engine block: 30 -> 27 s, 529 -> 534 iterations, the same
+// result quality). The sums are in double either way.
+template <class T>
+class NormalOperator final : public LinearOperatorOf<T> {
  public:
   explicit NormalOperator(const ConstraintMatrix& a) : a_(a), tmp_(a.cols()) {}
   std::size_t size() const override { return a_.rows(); }
-  void apply(std::span<const double> y, std::span<double> out) const override {
-    a_.apply_transpose(y, tmp_);
-    a_.apply(tmp_, out);
+  void apply(std::span<const T> y, std::span<T> out) const override { apply_dot(y, out); }
+  double apply_dot(std::span<const T> y, std::span<T> out) const override {
+    a_.apply_transpose<T>(y, tmp_);
+    return a_.apply_dot<T>(tmp_, out, y);
   }
 
  private:
   const ConstraintMatrix& a_;
-  mutable std::vector<double> tmp_;
+  mutable std::vector<T> tmp_;
 };
+
+// Float directions are used down to this tolerance: CG's recurrence residual then drifts from
+// the true one by ~1e-7 |b|; a tighter solve runs in double.
+constexpr double kFloatDirectionsTolerance = 1e-5;
 
 std::vector<TriId> regular_triangles(const std::vector<std::uint8_t>& ff_singular) {
   std::vector<TriId> out;
@@ -298,17 +348,15 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
     result.converged = true;
     return result;
   }
-  // diag(A A^T): closure rows have three +-1 entries on distinct edges, boundary rows unit w.
-  std::vector<double> inv_diag(a.rows(), 1.0);
-  oneapi::tbb::parallel_for(Range(0, a.closure_rows(), kGrainCheap), [&](const Range& rr) {
-    for (std::size_t k = rr.begin(); k != rr.end(); ++k) inv_diag[k] = 1.0 / 3.0;
-  });
-  const NormalOperator op(a);
-  const PcgResult pcg = solve_pcg(op, inv_diag, ag, y, {params.tolerance, params.max_iterations});
+  const NormalJacobi jacobi(a.closure_rows());
+  const PcgParams cg{params.tolerance, params.max_iterations};
+  const PcgResult pcg = params.tolerance >= kFloatDirectionsTolerance
+                            ? solve_pcg(NormalOperator<float>(a), jacobi, ag, y, cg)
+                            : solve_pcg(NormalOperator<double>(a), jacobi, ag, y, cg);
   result.iterations = pcg.iterations;
   result.converged = pcg.converged;
 
-  a.apply_transpose(y, c);
+  a.apply_transpose<double>(y, c);
   std::vector<double> gc(3 * ne), res(a.rows());
   auto relative_residual = [&] {
     oneapi::tbb::parallel_for(Range(0, 3 * ne, kGrainCheap), [&](const Range& rr) {

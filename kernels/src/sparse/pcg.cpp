@@ -77,10 +77,17 @@ double dot(std::span<const double> a, std::span<const double> b) {
   return deterministic_sum(a.size(), 0.0, [&](std::size_t i) { return a[i] * b[i]; });
 }
 
-double LinearOperator::apply_dot(std::span<const double> x, std::span<double> y) const {
-  apply(x, y);
-  return dot(x, y);
+double dot(std::span<const float> a, std::span<const float> b) {
+  return deterministic_sum(a.size(), 0.0, [&](std::size_t i) { return double{a[i]} * double{b[i]}; });
 }
+
+template <class T>
+double LinearOperatorOf<T>::apply_dot(std::span<const T> x, std::span<T> y) const {
+  apply(x, y);
+  return dot(x, std::span<const T>(y.data(), y.size()));
+}
+template class LinearOperatorOf<double>;
+template class LinearOperatorOf<float>;
 
 namespace {
 // A chunk of unknowns: a whole number of preconditioner blocks, about 4096 unknowns (z of one
@@ -109,22 +116,25 @@ double sum_in_order(const double* v, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) s += v[i];
   return s;
 }
-}  // namespace
 
-PcgResult solve_pcg(const LinearOperator& a, const Preconditioner& m, std::span<const double> b, std::span<double> x,
-                    const PcgParams& params, PcgWorkspace* workspace) {
+// The solver for either scalar of the directions; internal (it uses the chunk helpers above).
+template <class T>
+PcgResult pcg(const LinearOperatorOf<T>& a, const Preconditioner& m, std::span<const double> b,
+              std::span<double> x, const PcgParams& params, PcgWorkspaceOf<T>* workspace) {
   const std::size_t n = a.size();
   HEXFLOW_ASSERT(b.size() == n && x.size() == n && m.block() >= 1 && m.block() <= kChunkTarget && n % m.block() == 0);
   PcgResult result;
-  PcgWorkspace local;
-  PcgWorkspace& w = workspace ? *workspace : local;
-  for (auto* v : {&w.r, &w.p, &w.q}) v->resize(n);  // every entry is written before use
+  PcgWorkspaceOf<T> local;
+  PcgWorkspaceOf<T>& w = workspace ? *workspace : local;
+  w.r.resize(n), w.p.resize(n), w.q.resize(n);  // every entry is written before use
   const Chunks ch(n, m.block());
   w.partial.assign(3 * ch.count, 0.0);
-  double *r = w.r.data(), *p = w.p.data(), *q = w.q.data(), *part = w.partial.data();
+  double *r = w.r.data(), *part = w.partial.data();
+  T *p = w.p.data(), *q = w.q.data();
 
-  // r = b - A x, p = z; partial sums of b.b, r.z and r.r.
-  a.apply(x, w.q);
+  // x rounded to T (a no-op for double), r = b - A x, p = z; partial sums of b.b, r.z and r.r.
+  for_each_index(n, [&](std::size_t i) { p[i] = static_cast<T>(x[i]), x[i] = p[i]; });
+  a.apply(w.p, w.q);
   for_chunks(ch, [&](std::size_t c, std::size_t f, std::size_t l) {
     double sb = 0, sz = 0, sr = 0;
     for (std::size_t i = f; i < l; ++i) {
@@ -132,8 +142,9 @@ PcgResult solve_pcg(const LinearOperator& a, const Preconditioner& m, std::span<
       sb += b[i] * b[i];
       sr += r[i] * r[i];
     }
-    m.apply(f, l, r, p + f);
-    for (std::size_t i = f; i < l; ++i) sz += r[i] * p[i];
+    double z[kChunkTarget];
+    m.apply(f, l, r, z);
+    for (std::size_t i = f; i < l; ++i) p[i] = static_cast<T>(z[i - f]), sz += r[i] * z[i - f];
     part[c] = sb, part[ch.count + c] = sz, part[2 * ch.count + c] = sr;
   });
   const double bnorm = std::sqrt(sum_in_order(part, ch.count));
@@ -169,7 +180,7 @@ PcgResult solve_pcg(const LinearOperator& a, const Preconditioner& m, std::span<
     for_chunks(ch, [&](std::size_t, std::size_t f, std::size_t l) {
       double z[kChunkTarget];
       m.apply(f, l, r, z);
-      for (std::size_t i = f; i < l; ++i) p[i] = z[i - f] + beta * p[i];
+      for (std::size_t i = f; i < l; ++i) p[i] = static_cast<T>(z[i - f] + beta * p[i]);
     });
     if (++it % 16 == 0) progress_tick();
   }
@@ -177,6 +188,19 @@ PcgResult solve_pcg(const LinearOperator& a, const Preconditioner& m, std::span<
   result.relative_residual = rnorm / bnorm;
   result.converged = rnorm <= target;
   return result;
+}
+
+}  // namespace
+
+template <>
+PcgResult solve_pcg(const LinearOperatorOf<double>& a, const Preconditioner& m, std::span<const double> b,
+                    std::span<double> x, const PcgParams& params, PcgWorkspaceOf<double>* workspace) {
+  return pcg(a, m, b, x, params, workspace);
+}
+template <>
+PcgResult solve_pcg(const LinearOperatorOf<float>& a, const Preconditioner& m, std::span<const double> b,
+                    std::span<double> x, const PcgParams& params, PcgWorkspaceOf<float>* workspace) {
+  return pcg(a, m, b, x, params, workspace);
 }
 
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,

@@ -10,17 +10,23 @@
 
 namespace hexflow::kernels {
 
-/// y = A x for a symmetric positive definite A of size() rows. An operator may keep scratch
-/// space, so one object serves one solve at a time (the products themselves run in parallel).
-class LinearOperator {
+/// y = A x for a symmetric positive definite A of size() rows, on vectors of T: double, or float
+/// for a CG whose search directions and their products are stored in single precision (half
+/// the memory traffic of a gather-bound product; the iterate and the residual stay double). An
+/// operator may keep scratch space, so one object serves one solve at a time (the products
+/// themselves run in parallel).
+template <class T>
+class LinearOperatorOf {
  public:
-  virtual ~LinearOperator() = default;
+  virtual ~LinearOperatorOf() = default;
   virtual std::size_t size() const = 0;
-  virtual void apply(std::span<const double> x, std::span<double> y) const = 0;
-  /// y = A x, returning x . y bitwise identically at any thread count. The default is apply()
-  /// then dot(); an operator that sums while it writes y saves CG a pass over two vectors.
-  virtual double apply_dot(std::span<const double> x, std::span<double> y) const;
+  virtual void apply(std::span<const T> x, std::span<T> y) const = 0;
+  /// y = A x, returning x . y (summed in double) bitwise identically at any thread count. The
+  /// default is apply() then dot(); an operator that sums while it writes y saves CG a pass
+  /// over two vectors.
+  virtual double apply_dot(std::span<const T> x, std::span<T> y) const;
 };
+using LinearOperator = LinearOperatorOf<double>;
 
 /// z = M^-1 r for a block-diagonal M with blocks of block() unknowns.
 class Preconditioner {
@@ -60,8 +66,9 @@ class CsrOperator final : public LinearOperator {
 void multiply(const CsrMatrix& a, std::span<const double> x, std::span<double> y, int block = 1);
 /// Diagonal of A (0 where absent).
 std::vector<double> diagonal(const CsrMatrix& a);
-/// Deterministic dot product.
+/// Deterministic dot product (summed in double).
 double dot(std::span<const double> a, std::span<const double> b);
+double dot(std::span<const float> a, std::span<const float> b);
 
 struct PcgParams {
   double tolerance = 1e-10;   ///< stop when |r| <= tolerance * |b|
@@ -74,10 +81,14 @@ struct PcgResult {
   bool converged = false;
 };
 
-/// Scratch vectors of a solve, kept between solves of the same size to avoid reallocating.
-struct PcgWorkspace {
-  std::vector<double> r, p, q, partial;
+/// Scratch vectors of a solve, kept between solves of the same size to avoid reallocating; the
+/// search direction p and q = A p are of the operator's scalar T.
+template <class T>
+struct PcgWorkspaceOf {
+  std::vector<double> r, partial;
+  std::vector<T> p, q;
 };
+using PcgWorkspace = PcgWorkspaceOf<double>;
 
 /// Solves A x = b from the initial x to |b - A x| <= tolerance |b| (recurrence residual). Three
 /// passes per iteration: q = A p with p . q (two where the operator has no fused apply_dot);
@@ -85,8 +96,13 @@ struct PcgWorkspace {
 /// z = M^-1 r is recomputed per fixed chunk in the last two passes instead of being stored (for
 /// a block preconditioner that reads less than a stored z would), and the chunks' partial sums
 /// are added in chunk order: bitwise identical at any thread count.
-PcgResult solve_pcg(const LinearOperator& a, const Preconditioner& m, std::span<const double> b, std::span<double> x,
-                    const PcgParams& params, PcgWorkspace* workspace = nullptr);
+/// With T = float, p is rounded to float each iteration and the initial x to float precision
+/// (so that the first residual is exactly that of the x the iteration updates); x, r, the
+/// scalars and every sum stay double, so the recurrence residual drifts from the true one only
+/// by about float epsilon times |b|: fine for tolerances well above 1e-6, not for tighter ones.
+template <class T>
+PcgResult solve_pcg(const LinearOperatorOf<T>& a, const Preconditioner& m, std::span<const double> b,
+                    std::span<double> x, const PcgParams& params, PcgWorkspaceOf<T>* workspace = nullptr);
 
 /// The same with the Jacobi preconditioner x -> inv_diag .* x.
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
