@@ -4,6 +4,7 @@
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "hexflow/engine/self_intersection.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/tetgen/tetrahedralize.h"
@@ -42,12 +43,21 @@ std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
   }
   // Every later stage walks dT as a 2-manifold (boundary frames, restricted Delaunay): parts
   // touching along an edge or at a vertex are refused here, before any of them runs.
-  const SurfaceCheck boundary = check_surface(extract_boundary(mesh, adj).surface);
+  const BoundarySurface border = extract_boundary(mesh, adj);
+  const SurfaceCheck boundary = check_surface(border.surface);
   if (!boundary.manifold())
     throw InputError(file, {},
                      "the boundary is not a manifold surface (" + std::to_string(boundary.nonmanifold_edges) +
                          " edges and " + std::to_string(boundary.nonmanifold_vertices) +
                          " vertices where parts of the solid touch): separate or merge them");
+  // Parts that overlap or touch without sharing vertices (two components pushed into each
+  // other, a face duplicated instead of shared) leave a boundary that crosses itself: no stage
+  // can remesh it (TetGen may not even return on it).
+  if (const SelfIntersections si = find_self_intersections(border.surface); si.count)
+    throw InputError(file, FileLocation::item("vertex", border.volume_vertex[border.surface.tris[si.examples[0].first][0]]),
+                     "the boundary intersects itself (" + std::to_string(si.count) +
+                         " pairs of boundary triangles cross or touch): parts of the mesh overlap or touch without "
+                         "sharing vertices");
   return flipped;
 }
 

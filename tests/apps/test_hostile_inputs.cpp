@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "hexflow/datasets/catalog.h"
+#include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "support/cli_run.h"
@@ -150,6 +151,28 @@ TEST_F(HostileInputs, MalformedFilesAreRefusedInOneLine) {
   // A tet mesh whose tets are all flat.
   expect_refused(write_text("zero.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n2 0 0 0\n"
                                          "3 0 0 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n"));
+}
+
+// Tet meshes whose parts overlap, or touch along a face without sharing its vertices: each part
+// is valid, their union's boundary crosses itself (TetGen did not return on the first one).
+TEST_F(HostileInputs, OverlappingOrUnweldedTetPartsAreRefused) {
+  auto two_grids = [&](const std::string& name, const Vec3& offset) {
+    TetMesh m = datasets::make_structured_grid(3, 2, 2, 0.5);
+    const TetMesh b = datasets::make_structured_grid(3, 2, 2, 0.5, offset);
+    const auto n = static_cast<index_t>(m.points.size());
+    m.points.insert(m.points.end(), b.points.begin(), b.points.end());
+    for (Tet t : b.tets) m.tets.push_back({t[0] + n, t[1] + n, t[2] + n, t[3] + n});
+    io::write_volume(path(name), to_hexdom(m), {});
+    return path(name);
+  };
+  for (const std::string& file : {two_grids("overlap.mesh", Vec3(0.7, 0.3, 0.2)), two_grids("unwelded.mesh", Vec3(1.5, 0, 0))}) {
+    expect_refused(file);
+    for (const char* cmd : {"points", "recombine"}) {
+      const test::CliRun r = test::run_hexflow({cmd, file, "-o", path(std::string("out.") + (cmd[0] == 'p' ? "xyz" : "mesh"))});
+      EXPECT_EQ(r.code, 1) << cmd << " " << file;
+      EXPECT_NE(r.err.find("the boundary intersects itself"), std::string::npos) << r.err;
+    }
+  }
 }
 
 // A size field that is zero or NaN somewhere is refused before the frame field.
