@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <oneapi/tbb/global_control.h>
 
+#include <cctype>
 #include <chrono>
 #include <nlohmann/json.hpp>
 
@@ -27,8 +28,10 @@ struct PointsArgs {
 int points(const PointsArgs& a, Streams io) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path out(a.out);
-  const bool vtu = out.extension() == ".vtu";
-  if (!vtu && out.extension() != ".xyz") throw UsageError(out.string() + ": the point set is written as .xyz or .vtu");
+  std::string ext = out.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool vtu = ext == ".vtu";
+  if (!vtu && ext != ".xyz") throw UsageError(out.string() + ": the point set is written as .xyz or .vtu");
   io::check_writable(out, a.force);
   if (!a.report.empty()) io::check_writable(a.report, a.force);
   graph::FrameStageOptions fo;

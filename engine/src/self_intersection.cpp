@@ -13,12 +13,18 @@ namespace hexflow {
 namespace {
 using Tri3 = std::array<Vec3, 3>;
 
-// 2D orientation after dropping coordinate `drop`.
-double orient2d(const Vec3& a, const Vec3& b, const Vec3& c, int drop) {
-  const int u = (drop + 1) % 3, v = (drop + 2) % 3;
-  return (b[u] - a[u]) * (c[v] - a[v]) - (b[v] - a[v]) * (c[u] - a[u]);
+// Sign of the 2D orientation after dropping coordinate `drop`, exact: the projected points (that
+// coordinate zeroed, which is exact) and one lifted by 1 along it give orient3d that sign.
+// Plain floating point here called nearly collinear points (Steiner points along a cap's
+// radius) collinear with one pair and not with another, and reported disjoint triangles as
+// meeting.
+int orient2d(const Vec3& a, const Vec3& b, const Vec3& c, int drop) {
+  Vec3 pa = a, pb = b, pc = c;
+  pa[drop] = pb[drop] = pc[drop] = 0;
+  Vec3 lift = pa;
+  lift[drop] = 1;
+  return orient3d(pa, pb, pc, lift);
 }
-int sgn(double x) { return (x > 0) - (x < 0); }
 
 int dominant_axis(const Tri3& t) {
   const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]).cwiseAbs();
@@ -27,8 +33,8 @@ int dominant_axis(const Tri3& t) {
 
 // Closed segments [a,b] and [c,d] in the plane meet.
 bool segments_meet_2d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int drop) {
-  const int s1 = sgn(orient2d(a, b, c, drop)), s2 = sgn(orient2d(a, b, d, drop));
-  const int s3 = sgn(orient2d(c, d, a, drop)), s4 = sgn(orient2d(c, d, b, drop));
+  const int s1 = orient2d(a, b, c, drop), s2 = orient2d(a, b, d, drop);
+  const int s3 = orient2d(c, d, a, drop), s4 = orient2d(c, d, b, drop);
   if (s1 * s2 > 0 || s3 * s4 > 0) return false;
   if (s1 == 0 && s2 == 0) {  // collinear: overlapping projections on the line
     const int u = (drop + 1) % 3, v = (drop + 2) % 3;
@@ -39,8 +45,8 @@ bool segments_meet_2d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d
 }
 
 bool point_in_triangle_2d(const Vec3& p, const Tri3& t, int drop) {
-  const int s0 = sgn(orient2d(t[0], t[1], p, drop)), s1 = sgn(orient2d(t[1], t[2], p, drop)),
-            s2 = sgn(orient2d(t[2], t[0], p, drop));
+  const int s0 = orient2d(t[0], t[1], p, drop), s1 = orient2d(t[1], t[2], p, drop),
+            s2 = orient2d(t[2], t[0], p, drop);
   return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
 }
 
@@ -82,8 +88,8 @@ bool disjoint_triangles_meet(const Tri3& a, const Tri3& b) {
 
 // Direction x strictly inside the wedge (d, e) at a common apex, in the plane.
 bool strictly_inside_wedge(const Vec3& apex, const Vec3& d, const Vec3& e, const Vec3& x, int drop) {
-  const int s = sgn(orient2d(apex, d, e, drop));
-  return s != 0 && sgn(orient2d(apex, d, x, drop)) == s && sgn(orient2d(apex, x, e, drop)) == s;
+  const int s = orient2d(apex, d, e, drop);
+  return s != 0 && orient2d(apex, d, x, drop) == s && orient2d(apex, x, e, drop) == s;
 }
 }  // namespace
 
@@ -106,7 +112,7 @@ bool triangles_intersect(const Tri3& a, const Tri3& b) {
     const int oa = 3 - sa[0] - sa[1], ob = 3 - sb[0] - sb[1];
     if (orient3d(a[0], a[1], a[2], b[ob]) != 0) return false;
     const int drop = dominant_axis(a);
-    return sgn(orient2d(a[sa[0]], a[sa[1]], a[oa], drop)) == sgn(orient2d(a[sa[0]], a[sa[1]], b[ob], drop));
+    return orient2d(a[sa[0]], a[sa[1]], a[oa], drop) == orient2d(a[sa[0]], a[sa[1]], b[ob], drop);
   }
   // One shared vertex s: beyond s the triangles meet iff an opposite edge meets the other
   // triangle, or (coplanar) their wedges at s overlap.

@@ -203,8 +203,10 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
         run.timed(Stage::Refinement, [&] {
           const auto& p = out.pointset.points;
           if (p.points.empty())
-            throw GeometryError(input.string() + ": the parameterization gave no points (size " +
-                                std::to_string(out.target_size) + " too large for the part?)");
+            throw GeometryError(input.string() + ": the parameterization gave no points at size " +
+                                std::to_string(out.target_size) + " (average input edge " +
+                                std::to_string(average_edge_length(out.input.mesh)) +
+                                "): the size is either larger than the part or far below the input's edges");
           std::vector<std::uint8_t> on(p.points.size());
           for (std::size_t k = 0; k < on.size(); ++k) on[k] = (p.flags[k] & kernels::kPointOnBoundary) ? 1 : 0;
           kernels::RemeshParams rp;
@@ -317,7 +319,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     throw;
   }
   if (!unchecked.empty()) publish_checked_output(unchecked, input, options, out.check);
-  out.input_avg_edge = average_edge_length(out.input.mesh);
+  out.input_avg_edge = average_edge_length(out.input.mesh);  // for the report
   out.peak_memory_bytes = peak_rss_bytes();
   out.total_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   return out;

@@ -82,7 +82,12 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     in.target_edge = r.target_edge;
     in.steiner_points = r.steiner_points;
   } else {
-    in.mesh = to_tet_mesh(io::read_volume(path).mesh);
+    const HexDomMesh m = io::read_volume(path).mesh;
+    if (m.num_cells() != m.tets.size())
+      throw InputError(path.string(), {},
+                       "the mesh holds " + std::to_string(m.num_cells() - m.tets.size()) +
+                           " hexahedra, prisms or pyramids: a tetrahedral mesh is needed");
+    in.mesh = to_tet_mesh(m);
   }
   in.flipped_tets = validate_tet_mesh(in.mesh, path.string());
   in.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -7,6 +7,7 @@
 
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/datasets/structured_grid.h"
+#include "hexflow/engine/geometry.h"
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "support/cli_run.h"
@@ -172,6 +173,49 @@ TEST_F(HostileInputs, OverlappingOrUnweldedTetPartsAreRefused) {
       EXPECT_EQ(r.code, 1) << cmd << " " << file;
       EXPECT_NE(r.err.find("the boundary intersects itself"), std::string::npos) << r.err;
     }
+  }
+}
+
+// A solid with a cavity keeps its cavity (TetGen fills it unless given a hole point); shells
+// that nest into no solid are refused.
+TEST_F(HostileInputs, CavitiesAreCarvedAndBadlyNestedShellsRefused) {
+  const TriSurface outer = box_surface(Vec3(6, 3, 3), Vec3::Zero());  // 6 x 3 x 3
+  TriSurface inner = box_surface(Vec3(2, 1, 1), Vec3(2, 1, 1));      // 2 x 1 x 1 inside it
+  const std::string nested = write_surface("nested.off", join(outer, inner));
+  for (Tri& t : inner.tris) std::swap(t[1], t[2]);
+  const std::string hollow = write_surface("hollow.off", join(outer, inner));
+  const test::CliRun r = test::run_hexflow({"tetrahedralize", hollow, "-o", path("hollow.mesh")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const HexDomMesh m = io::read_medit(path("hollow.mesh")).mesh;
+  double volume = 0;
+  for (const Tet& t : m.tets) volume += tet_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
+  EXPECT_NEAR(volume, 54 - 2, 1e-9);
+  const test::CliRun bad = test::run_hexflow({"tetrahedralize", nested, "-o", path("nested.mesh")});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+  EXPECT_NE(bad.err.find("does not nest into a solid"), std::string::npos) << bad.err;
+  expect_refused(nested);
+}
+
+// Classic Mac line ends read like Unix ones; a file with no triangles is refused, not "read".
+TEST_F(HostileInputs, LoneCarriageReturnsEndLinesAndEmptySurfacesAreRefused) {
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  std::string cr = obj;
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  const test::CliRun unix_lines = test::run_hexflow({"info", write_text("lf.obj", obj)});
+  const test::CliRun mac_lines = test::run_hexflow({"info", write_text("cr.obj", cr)});
+  ASSERT_EQ(mac_lines.code, 0) << mac_lines.err;
+  EXPECT_NE(mac_lines.out.find("triangles:        4"), std::string::npos) << mac_lines.out;
+  EXPECT_EQ(mac_lines.out.substr(mac_lines.out.find('\n')), unix_lines.out.substr(unix_lines.out.find('\n')));
+  for (const auto& [name, text] : std::vector<std::pair<std::string, std::string>>{
+           {"empty.stl", "solid x\nendsolid x\n"}, {"none.off", "OFF\n0 0 0\n"}, {"junk.obj", "xx yy\nzz\n"}}) {
+    const std::string f = write_text(name, text);
+    const test::CliRun info = test::run_hexflow({"info", f});
+    EXPECT_EQ(info.code, 1) << name;
+    EXPECT_NE(info.err.find(f + ": no triangles"), std::string::npos) << info.err;
+    const test::CliRun conv = test::run_hexflow({"convert", f, path("conv.off")});
+    EXPECT_EQ(conv.code, 1) << name;
+    EXPECT_FALSE(std::filesystem::exists(path("conv.off")));
   }
 }
 

@@ -5,6 +5,7 @@ hexflow_add_test(test_engine
   test_cell_tables.cpp
   test_self_intersection.cpp
   test_surface_flips.cpp
+  test_surface_shells.cpp
   test_io_roundtrip.cpp
   test_io_errors.cpp
   test_io_conventions.cpp

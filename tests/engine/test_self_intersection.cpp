@@ -30,6 +30,18 @@ TEST(SelfIntersection, PairCases) {
   EXPECT_FALSE(triangles_intersect(base, {Vec3(0, 0, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)}));
 }
 
+// Two disjoint triangles of a cylinder's cap whose corners include nearly collinear Steiner
+// points along a radius: a floating-point 2D orientation called them meeting, and the tet
+// input refused the mesh TetGen had made.
+TEST(SelfIntersection, NearlyCollinearCornersOfDisjointCoplanarTrianglesDoNotMeet) {
+  const T3 a = {Vec3(-0.21676024944069114, -0.057223070949163797, 0), Vec3(-0.24659258262890682, -0.025881904510252064, 0),
+                Vec3(-0.19999999999999996, 2.4492935982947059e-17, 0)};
+  const T3 b = {Vec3(-0.29318516525781368, -0.051763809020504148, 0), Vec3(-0.23352049888138232, -0.11444614189832762, 0),
+                Vec3(-0.33977774788672055, -0.077645713530756236, 0)};
+  EXPECT_FALSE(triangles_intersect(a, b));
+  EXPECT_FALSE(triangles_intersect(b, a));
+}
+
 TEST(SelfIntersection, DegenerateTrianglesAreSkippedNotCrashedOn) {
   TriSurface s;
   s.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 0}};

@@ -75,12 +75,16 @@ VolumeFile read_volume(const fs::path& path) {
 
 TriSurface read_surface(const fs::path& path) {
   const MeshFormat f = format_from_path(path);
+  TriSurface s;
   switch (f) {
-    case MeshFormat::Obj: return read_obj(path);
-    case MeshFormat::Off: return read_off(path);
-    case MeshFormat::Stl: return read_stl(path);
+    case MeshFormat::Obj: s = read_obj(path); break;
+    case MeshFormat::Off: s = read_off(path); break;
+    case MeshFormat::Stl: s = read_stl(path); break;
     default: not_a_surface(path, f);
   }
+  // A well-formed file with no faces (or an OBJ of lines it ignores) is no surface of anything.
+  if (s.tris.empty()) throw InputError(path.string(), {}, "no triangles: the surface is empty");
+  return s;
 }
 
 void write_volume(const fs::path& path, const HexDomMesh& mesh, const WriteOptions& options) {

@@ -203,7 +203,7 @@ void write_cells(detail::TextWriter& w, const char* keyword, CellType type, cons
 
 VolumeFile read_medit(const fs::path& path) {
   const std::string name = path.string();
-  const detail::FileBytes bytes = detail::read_file_bytes(path, name);
+  const detail::FileBytes bytes = detail::read_text_file(path, name);
   const std::string_view text = bytes.view();
   return MeditReader(text, name).read();
 }

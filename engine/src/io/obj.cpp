@@ -56,7 +56,7 @@ index_t corner_vertex(TextScanner& sc, std::string_view corner, std::size_t read
 
 TriSurface read_obj(const fs::path& path) {
   const std::string name = path.string();
-  const detail::FileBytes bytes = detail::read_file_bytes(path, name);
+  const detail::FileBytes bytes = detail::read_text_file(path, name);
   const std::string_view text = bytes.view();
   TextScanner sc(text, name, /*hash_comments=*/true);
   if (sc.at_end()) sc.fail_at(1, "file is empty");

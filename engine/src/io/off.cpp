@@ -23,7 +23,7 @@ bool is_3d_off_header(std::string_view t) {
 
 TriSurface read_off(const fs::path& path) {
   const std::string name = path.string();
-  const detail::FileBytes bytes = detail::read_file_bytes(path, name);
+  const detail::FileBytes bytes = detail::read_text_file(path, name);
   const std::string_view text = bytes.view();
   detail::TextScanner sc(text, name, /*hash_comments=*/true);
   if (sc.at_end()) sc.fail_at(1, "file is empty");

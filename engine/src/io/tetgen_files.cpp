@@ -110,11 +110,11 @@ VolumeFile read_tetgen(const fs::path& path) {
   const std::string ele_name = p.ele.string();
   std::uint64_t first;
   {
-    const detail::FileBytes bytes = detail::read_file_bytes(p.node, node_name);
+    const detail::FileBytes bytes = detail::read_text_file(p.node, node_name);
     const std::string_view text = bytes.view();
     first = read_nodes(text, node_name, out.mesh.points);
   }
-  const detail::FileBytes bytes = detail::read_file_bytes(p.ele, ele_name);
+  const detail::FileBytes bytes = detail::read_text_file(p.ele, ele_name);
   const std::string_view text = bytes.view();
   read_elements(text, ele_name, first, out.mesh.points.size(), out.mesh.tets);
   return out;

@@ -8,6 +8,7 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/engine/self_intersection.h"
+#include "hexflow/engine/surface_shells.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "solid_classifier.h"
 
@@ -33,6 +34,8 @@ TPrimeResult constrained_delaunay(std::span<const Vec3> points, std::span<const 
   // TetGen may crash rather than report intersecting facets: check first.
   const SelfIntersections si = find_self_intersections(surface);
   if (si.count) throw GeometryError("the border intersects itself (" + std::to_string(si.count) + " triangle pairs)");
+  const SurfaceShells shells = analyze_shells(surface);  // cavities become TetGen holes
+  if (!shells.problem.empty()) throw GeometryError("the border: " + shells.problem);
 
   TPrimeResult res;
   const double h = params.h > 0 ? params.h : average_edge_length(surface);
@@ -73,7 +76,7 @@ TPrimeResult constrained_delaunay(std::span<const Vec3> points, std::span<const 
   // p: PLC; Y: no Steiner points on the border; M: no merging of coplanar facets or close
   // vertices; O0: no mesh optimization (flips/smoothing); J: keep input numbering; Q: quiet.
   res.switches = "pYMO0JQ";
-  detail::TetgenRun run = detail::run_tetgen_plc(kept, tris, res.switches);
+  detail::TetgenRun run = detail::run_tetgen_plc(kept, tris, res.switches, shells.cavity_points);
   if (run.points_out.size() < kept.size())
     throw InternalError("TetGen returned fewer points than it was given", std::source_location::current());
   for (std::size_t i = 0; i < kept.size(); ++i)

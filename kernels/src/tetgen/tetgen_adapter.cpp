@@ -111,7 +111,7 @@ namespace {
 // points[order[i]]); the result is numbered like `points` again. A failed TetGen assertion
 // propagates as TetgenAssertion.
 TetgenRun run_plc_once(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches,
-                       const std::vector<index_t>& order) {
+                       const std::vector<Vec3>& holes, const std::vector<index_t>& order) {
   const std::size_t n = points.size();
   std::vector<index_t> rank(n);
   for (std::size_t i = 0; i < n; ++i) rank[order[i]] = static_cast<index_t>(i);
@@ -136,6 +136,11 @@ TetgenRun run_plc_once(const std::vector<Vec3>& points, const std::vector<Tri>& 
     poly.vertexlist = new int[3];
     for (int k = 0; k < 3; ++k) poly.vertexlist[k] = static_cast<int>(rank[triangles[f][k]]);
   }
+
+  in.numberofholes = static_cast<int>(holes.size());
+  in.holelist = holes.empty() ? nullptr : new REAL[3 * holes.size()];
+  for (std::size_t h = 0; h < holes.size(); ++h)
+    for (int d = 0; d < 3; ++d) in.holelist[3 * h + d] = holes[h][d];
 
   std::string sw = switches;
   {
@@ -175,7 +180,8 @@ TetgenRun run_plc_once(const std::vector<Vec3>& points, const std::vector<Tri>& 
 // its own assertion fails (a cube with one corner pulled up: insphere_s's `oriB != 0.0` in the
 // initial Delaunay). Such a run is retried with the points in other orders, fixed pseudo-random
 // ones (Fisher-Yates on a fixed hash), so the result stays a function of the input alone.
-TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches) {
+TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches,
+                         const std::vector<Vec3>& holes) {
   constexpr int kOrders = 4;
   std::vector<index_t> order(points.size());
   for (int attempt = 0;; ++attempt) {
@@ -183,7 +189,7 @@ TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>
     for (std::size_t i = order.size(); attempt > 0 && i > 1; --i)
       std::swap(order[i - 1], order[splitmix64(static_cast<std::uint64_t>(attempt) << 40 ^ i) % i]);
     try {
-      return run_plc_once(points, triangles, switches, order);
+      return run_plc_once(points, triangles, switches, holes, order);
     } catch (const TetgenAssertion& a) {
       if (attempt + 1 == kOrders) rethrow_assertion(a);
     }

@@ -17,7 +17,9 @@ struct TetgenRun {
 /// into GeometryError (bad input) or InternalError (TetGen failure); a failed TetGen assertion
 /// (tetgen_assert.cpp) is retried with the points in up to 3 other fixed orders, then is a
 /// GeometryError. Serialized: TetGen keeps global state in its predicates, so calls never overlap.
-TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches);
+/// TetGen removes the tets of the regions holding a hole point (the voids of cavity shells).
+TetgenRun run_tetgen_plc(const std::vector<Vec3>& points, const std::vector<Tri>& triangles, const std::string& switches,
+                         const std::vector<Vec3>& holes = {});
 
 /// Whether the points span 3-D (exact: some point is off the plane of a non-collinear triple).
 bool points_span_3d(const std::vector<Vec3>& points);

@@ -5,6 +5,7 @@
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/self_intersection.h"
+#include "hexflow/engine/surface_shells.h"
 #include "tetgen_adapter.h"
 
 namespace hexflow::kernels {
@@ -34,6 +35,11 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
                         " pairs of triangles (first: triangles " + std::to_string(si.examples[0].first) + " and " +
                         std::to_string(si.examples[0].second) + ")");
 
+  // Cavities are carved out through TetGen's hole points (it would fill them otherwise); shells
+  // that nest into no solid are refused.
+  const SurfaceShells shells = analyze_shells(surface);
+  if (!shells.problem.empty()) throw GeometryError(shells.problem);
+
   TetrahedralizeResult result;
   result.target_edge = params.target_edge > 0 ? params.target_edge : average_edge_length(surface);
   if (!std::isfinite(result.target_edge) || result.target_edge <= 0)
@@ -56,7 +62,7 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   sw += "MQ";
   result.switches = sw;
 
-  detail::TetgenRun run = detail::run_tetgen_plc(surface.points, surface.tris, sw);
+  detail::TetgenRun run = detail::run_tetgen_plc(surface.points, surface.tris, sw, shells.cavity_points);
   result.input_vertices = surface.points.size();
   result.steiner_points = run.points_out.size() > surface.points.size() ? run.points_out.size() - surface.points.size() : 0;
   result.mesh.points = std::move(run.points_out);

@@ -36,6 +36,7 @@ struct BoundingBox {
   void extend(const BoundingBox& b) { min = min.cwiseMin(b.min); max = max.cwiseMax(b.max); }
   Vec3 extent() const { return empty() ? Vec3::Zero() : Vec3(max - min); }
   double diagonal() const { return extent().norm(); }
+  bool contains(const Vec3& p) const { return (p.array() >= min.array()).all() && (p.array() <= max.array()).all(); }
 };
 
 /// Largest coordinate magnitude hexflow accepts: beyond it products of coordinate differences

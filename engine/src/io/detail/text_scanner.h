@@ -61,6 +61,22 @@ inline FileBytes read_file_bytes(const std::filesystem::path& path, const std::s
   return bytes;
 }
 
+/// A text file's bytes with every lone '\r' (classic Mac line ends, or mixed ones) turned into
+/// '\n', so that lines count right; "\r\n" is left as it is ('\r' scans as a blank).
+inline FileBytes read_text_file(const std::filesystem::path& path, const std::string& name) {
+  FileBytes bytes = read_file_bytes(path, name);
+  char* d = bytes.data();
+  const std::size_t n = bytes.size();
+  if (n == 0) return bytes;
+  for (char* p = static_cast<char*>(std::memchr(d, '\r', n)); p; ) {
+    const std::size_t i = static_cast<std::size_t>(p - d);
+    if (i + 1 == n || d[i + 1] != '\n') *p = '\n';
+    if (i + 1 >= n) break;
+    p = static_cast<char*>(std::memchr(p + 1, '\r', n - i - 1));
+  }
+  return bytes;
+}
+
 /// A token as shown in a message: at most 40 bytes, control and non-ASCII bytes as \xNN, so a
 /// message stays one printable line whatever the (possibly fuzzed) input holds.
 inline std::string quote_token(std::string_view tok) {
