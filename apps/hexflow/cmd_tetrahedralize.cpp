@@ -34,6 +34,10 @@ int tetrahedralize(const TetrahedralizeArgs& a, Streams io) {
                         "{:.3f} s)\n",
                         out.string(), t.mesh.points.size(), t.mesh.tets.size(), t.surface_triangles, t.target_edge,
                         t.steiner_points, t.seconds);
+  if (t.steiner_cap && t.steiner_points >= t.steiner_cap)
+    io.out << fmt::format("note: TetGen's quality refinement stopped at its cap of {} Steiner points (small angles "
+                          "in the surface); some tets may exceed the radius-edge bound {}\n",
+                          t.steiner_cap, a.quality);
   return 0;
 }
 }  // namespace

@@ -165,6 +165,11 @@ nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::jso
                 {"avg_edge", r.input_avg_edge},
                 {"from_surface", r.input.from_surface},
                 {"boundary_triangles", r.boundary_triangles}};
+  if (r.input.from_surface) {
+    j["input"]["steiner_points"] = r.input.steiner_points;
+    j["input"]["steiner_cap"] = r.input.steiner_cap;
+    j["input"]["quality_refinement_capped"] = r.input.steiner_cap && r.input.steiner_points >= r.input.steiner_cap;
+  }
   j["output"] = {{"vertices", row.vertices},
                  {"hexahedra", cells(CellType::Hex)},
                  {"prisms", cells(CellType::Prism)},

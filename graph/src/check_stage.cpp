@@ -37,6 +37,7 @@ CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& 
   CheckRun run;
   kernels::MeshCheckParams p;
   p.volume_tolerance = options.volume_tolerance;
+  p.self_intersection = true;
   TetMesh tets;
   if (!options.tets.empty()) {
     const io::VolumeFile t = io::read_volume(options.tets);

@@ -274,6 +274,8 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
       // The cells' boundary is the remeshed border (any Steiner point of T' lies on it).
       cp.boundary = kernels::MeshCheckParams::BoundaryDistance{out.remesh.after.dist1, out.remesh.after.dist2,
                                                                out.remesh.epsilon};
+      cp.input_volume = total_volume(out.input.mesh);
+      cp.input_volume_tolerance = options.check_input_volume_tolerance;
       out.check = kernels::check_hexdom(out.recombined.mesh, cp);
     });
     return CheckedMsg{};

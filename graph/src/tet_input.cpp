@@ -81,6 +81,7 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     in.surface_triangles = surface.tris.size();
     in.target_edge = r.target_edge;
     in.steiner_points = r.steiner_points;
+    in.steiner_cap = r.steiner_cap;
   } else {
     const HexDomMesh m = io::read_volume(path).mesh;
     if (m.num_cells() != m.tets.size())

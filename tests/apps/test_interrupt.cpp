@@ -64,7 +64,7 @@ TEST(Interrupt, HandlerDeletesRegisteredFilesAndExits130) {
 TEST(Interrupt, MeshCommandStopsCleanly) {
   test::TempDir dir;
   datasets::ModelTetsParams p;
-  p.target_tets = 20000;
+  p.target_tets = 60000;  // a 20 k-tet run now ends in ~2 s at 1 thread, too close to the signal
   io::write_volume(dir / "in.mesh", to_hexdom(datasets::make_model_tets("engine_block", p).mesh), {});
   test::write_file(dir / "out.mesh", "the user's file");
   const auto before = files_in(dir.path());
@@ -76,7 +76,7 @@ TEST(Interrupt, MeshCommandStopsCleanly) {
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the run takes ~8 s at 1 thread
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the run takes ~6 s at 1 thread (Release)
   ASSERT_EQ(::kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);

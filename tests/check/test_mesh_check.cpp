@@ -41,6 +41,37 @@ TEST(MeshCheck, KuhnTetGridIsConforming) {
   EXPECT_NEAR(r.volume, 8.0, 1e-12);
 }
 
+// Two conforming grids pushed into each other (or placed face to face without shared vertices)
+// are each closed and conforming: only the boundary's self-intersection test sees them.
+TEST(MeshCheck, OverlappingPartsFailTheSelfIntersectionTest) {
+  kernels::MeshCheckParams p;
+  p.self_intersection = true;
+  // Hexes, a Kuhn-tet corner (quads against two triangles) and a layer of pyramid cubes.
+  auto fill = [](int i, int j, int k) {
+    return i + j + k == 0 ? CubeFill::Tets : k == 2 ? CubeFill::Pyramids : CubeFill::Hex;
+  };
+  const HexDomMesh one = test::make_mixed_grid(3, fill);
+  expect_ok(check_hexdom(one, p));
+  for (const Vec3& offset : {Vec3(1.5, 0.5, 0.25), Vec3(3, 0, 0)}) {
+    HexDomMesh two = one;
+    const auto n = static_cast<index_t>(one.points.size());
+    for (const Vec3& x : one.points) two.points.push_back(x + offset);
+    auto shift = [n](auto cells) {
+      for (auto& c : cells)
+        for (index_t& v : c) v += n;
+      return cells;
+    };
+    for (const auto& c : shift(one.tets)) two.tets.push_back(c);
+    for (const auto& c : shift(one.hexes)) two.hexes.push_back(c);
+    for (const auto& c : shift(one.prisms)) two.prisms.push_back(c);
+    for (const auto& c : shift(one.pyramids)) two.pyramids.push_back(c);
+    EXPECT_TRUE(check_hexdom(two).ok()) << "without the test: " << offset.transpose();
+    const MeshCheckResult r = check_hexdom(two, p);
+    EXPECT_GT(r.violations[static_cast<std::size_t>(kernels::Violation::SelfIntersectingBoundary)].count, 0u)
+        << offset.transpose();
+  }
+}
+
 TEST(MeshCheck, QuadsAgainstTwoTrianglesAreTolerated) {
   // One corner cube of a 2 x 2 x 2 hex block in tets: its three inner faces are quads of the
   // neighbouring hexes against two triangles each.

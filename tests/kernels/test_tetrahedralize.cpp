@@ -51,6 +51,22 @@ TEST(Tetrahedralize, FinerTargetGivesMoreTets) {
   expect_valid_solid_mesh(model.surface, b, 1e-12, "fine box");
 }
 
+// The quality refinement runs under a cap on Steiner points (TetGen ran away for minutes on the
+// gear's surface at one size); a normal run stays far below it, so the cap changes nothing there.
+TEST(Tetrahedralize, QualityRefinementRunsUnderACapThatNormalRunsNeverReach) {
+  for (const char* name : {"box", "cylinder", "gear"}) {
+    const auto model = datasets::make_model(name, 0.15);
+    kernels::TetrahedralizeParams p;
+    p.target_edge = 0.15;
+    const auto r = kernels::tetrahedralize_surface(model.surface, p);
+    ASSERT_GT(r.steiner_cap, 0u) << name;
+    EXPECT_NE(r.switches.find("S" + std::to_string(r.steiner_cap)), std::string::npos) << r.switches;
+    EXPECT_LT(r.steiner_points, r.steiner_cap / 2) << name;
+    p.radius_edge_ratio = 0;  // no quality refinement: no cap
+    EXPECT_EQ(kernels::tetrahedralize_surface(model.surface, p).steiner_cap, 0u) << name;
+  }
+}
+
 TEST(Tetrahedralize, RejectsOpenSurfaces) {
   auto model = datasets::make_model("box", 0.5);
   model.surface.tris.pop_back();

@@ -7,7 +7,9 @@
 
 #include "check/cell_corners.h"
 #include "check/check_detail.h"
+#include "hexflow/engine/hexdom_boundary.h"
 #include "hexflow/engine/parallel.h"
+#include "hexflow/engine/self_intersection.h"
 
 namespace hexflow::kernels {
 
@@ -43,7 +45,8 @@ const char* violation_name(Violation v) {
       "malformed cell",   "non-positive cell", "inverted corner", "face on more than two cells",
       "mismatched face",  "quad half reused",  "edge on a quad diagonal", "quads in partial contact",
       "open boundary",    "volume mismatch", "reference tet not in exactly one cell",
-      "cell not tiled by reference tets", "partition volume mismatch", "boundary farther than epsilon"};
+      "cell not tiled by reference tets", "partition volume mismatch", "boundary farther than epsilon",
+      "volume unlike the input's", "self-intersecting boundary"};
   return names[static_cast<std::size_t>(v)];
 }
 
@@ -133,6 +136,30 @@ MeshCheckResult check_hexdom(const HexDomMesh& mesh, const MeshCheckParams& para
       result.violations[static_cast<std::size_t>(Violation::VolumeMismatch)].first =
           "volume " + std::to_string(result.volume) + " against " + std::to_string(ref) + " (relative difference " +
           std::to_string(rel) + ", tolerance " + std::to_string(params.volume_tolerance) + ")";
+    }
+  }
+  // Only a closed boundary of well-formed cells is a surface to test.
+  if (params.self_intersection && !detail::tally(tallies, Violation::OpenBoundary).any() &&
+      !detail::tally(tallies, Violation::BadCell).any()) {
+    const TriSurface boundary = hexdom_boundary_surface(mesh);
+    if (const SelfIntersections si = find_self_intersections(boundary); si.count) {
+      detail::tally(tallies, Violation::SelfIntersectingBoundary).count += si.count;
+      const Tri& t = boundary.tris[si.examples[0].first];
+      result.violations[static_cast<std::size_t>(Violation::SelfIntersectingBoundary)].first =
+          std::to_string(si.count) + " pairs of boundary faces cross or touch (first near vertex " +
+          std::to_string(t[0] < mesh.points.size() ? t[0] : t[1]) + "): parts overlap or touch without sharing vertices";
+    }
+  }
+  if (params.input_volume) {
+    const double ref = *params.input_volume;
+    const double rel = std::abs(result.volume - ref) / std::max(std::abs(ref), 1e-300);
+    if (!(rel <= params.input_volume_tolerance)) {
+      detail::tally(tallies, Violation::InputVolume).hit(0);
+      result.violations[static_cast<std::size_t>(Violation::InputVolume)].first =
+          "volume " + std::to_string(result.volume) + " against the input's " + std::to_string(ref) +
+          " (relative difference " + std::to_string(rel) + ", tolerance " +
+          std::to_string(params.input_volume_tolerance) +
+          "; parts thinner than epsilon lose volume within the distance bound: a smaller --epsilon or --size)";
     }
   }
   if (params.boundary) {

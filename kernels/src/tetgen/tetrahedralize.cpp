@@ -58,6 +58,15 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   std::string sw = "p";
   if (params.radius_edge_ratio > 0) sw += "q" + number(params.radius_edge_ratio);
   sw += "a" + number(regular);
+  // TetGen's quality refinement can run away near small input angles: on the gear's surface at
+  // size 0.0926 it kept inserting points for minutes (millions of them); at 0.0906 it stopped
+  // after 67 k. Normal runs need about 1.25 points per regular tet of the volume bound plus up
+  // to ~10 per surface vertex (grading away from a surface finer than the target: gear at 0.15,
+  // 30.6 k); four times that bounds the work and leaves normal runs alone.
+  if (params.radius_edge_ratio > 0) {
+    result.steiner_cap = static_cast<std::size_t>(5 * estimate) + 40 * surface.points.size() + 1000;
+    sw += "S" + std::to_string(result.steiner_cap);
+  }
   if (!params.split_boundary) sw += "Y";
   sw += "MQ";
   result.switches = sw;

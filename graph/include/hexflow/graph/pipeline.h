@@ -54,6 +54,8 @@ struct PipelineOptions {
   /// comes out below T' by up to 0.41% on the shared datasets (bone, grayloc), 0.02-0.13% on
   /// the catalog; 2% leaves room for pyramid-heavy parts without hiding a missing cell.
   double check_volume_tolerance = 2e-2;
+  /// The output's volume against the input solid's (relative; `hexflow check --ref`'s default).
+  double check_input_volume_tolerance = 5e-2;
   /// > 0: stop with ResourceError when the estimate for the input (after reading it) or the
   /// process's resident memory after any stage exceeds this many bytes.
   std::size_t max_memory_bytes = 0;

@@ -18,6 +18,7 @@ struct TetInput {
   std::size_t surface_triangles = 0;
   double target_edge = 0;        ///< TetGen's target edge (surface inputs)
   std::size_t steiner_points = 0;
+  std::size_t steiner_cap = 0;  ///< TetGen's bound on them (0: none); reached: refinement cut short
   std::size_t flipped_tets = 0;  ///< tets of a negatively oriented mesh that were reoriented
   double seconds = 0;            ///< wall time of reading + tetrahedralizing
 };

@@ -31,8 +31,10 @@ enum class Violation : std::uint8_t {
   UntiledCell,       ///< a cell not tiled by its reference tets (or with a vertex not among theirs)
   PartitionVolume,   ///< the cells' volume as their tets differs from the reference's
   BoundaryDistance,  ///< the boundary is farther than epsilon from the input's (MeshCheckParams::boundary)
+  InputVolume,       ///< total volume differs from the input solid's (MeshCheckParams::input_volume)
+  SelfIntersectingBoundary,  ///< boundary faces cross or touch (MeshCheckParams::self_intersection)
 };
-inline constexpr std::size_t kNumViolations = 14;
+inline constexpr std::size_t kNumViolations = 16;
 const char* violation_name(Violation v);
 
 struct MeshCheckParams {
@@ -51,6 +53,14 @@ struct MeshCheckParams {
     double to_input = 0, from_input = 0, epsilon = 0;
   };
   std::optional<BoundaryDistance> boundary;
+  /// The volume of the solid the mesh stands for, and the relative difference allowed. The
+  /// boundary distance bounds the volume difference by about epsilon x area only: a part
+  /// thinner than epsilon can lose most of its volume within it.
+  std::optional<double> input_volume;
+  double input_volume_tolerance = 0.05;
+  /// Also test the boundary (quads fanned from their centroids) for self-intersection: parts of
+  /// a mesh that overlap, or touch without sharing vertices, are otherwise conforming and closed.
+  bool self_intersection = false;
 };
 
 /// The cells as a partition of the reference tets (when MeshCheckParams::reference_tets is set).

@@ -23,6 +23,9 @@ struct TetrahedralizeResult {
   double target_edge = 0;            ///< the edge length actually asked for
   std::size_t input_vertices = 0;
   std::size_t steiner_points = 0;    ///< vertices TetGen added
+  /// The bound on steiner_points passed to TetGen (its -S switch; 0: none, without quality
+  /// refinement). Reaching it means the quality refinement was cut short (see tetrahedralize.cpp).
+  std::size_t steiner_cap = 0;
   std::string switches;              ///< the TetGen switch string used
 };
 
