@@ -20,7 +20,7 @@ namespace hexflow::apps {
 namespace {
 struct MeshArgs {
   std::string in, out, report, size_field, dump;
-  double size = 0, gamma = 0.35, epsilon = 0.2, curl_tolerance = 1e-3;
+  double size = 0, gamma = 0.35, epsilon = 0.2, curl_tolerance = 1e-3, volume_tolerance = 0.05;
   std::uint64_t max_memory = 0;
   bool no_curl = false, no_prisms = false, no_pyramids = false, quiet = false, force = false;
 };
@@ -34,6 +34,7 @@ nlohmann::json options_json(const MeshArgs& a) {
           {"curl_correction", !a.no_curl},
           {"curl_tolerance", a.curl_tolerance},
           {"epsilon", a.epsilon},
+          {"volume_tolerance", a.volume_tolerance},
           {"prisms", !a.no_prisms},
           {"pyramids", !a.no_pyramids},
           {"dump", a.dump},
@@ -79,6 +80,7 @@ int mesh(const MeshArgs& a, Streams io) {
   o.pointset.curl_correction = !a.no_curl;
   o.pointset.curl_tolerance = a.curl_tolerance;
   o.epsilon = a.epsilon;
+  o.check_input_volume_tolerance = a.volume_tolerance;
   o.recombine.prisms = !a.no_prisms;
   o.recombine.pyramids = !a.no_pyramids;
   o.output = out;
@@ -120,6 +122,10 @@ Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
   add_curl_tolerance_option(*cmd, a->curl_tolerance);
   cmd->add_option("--epsilon", a->epsilon, "Boundary Hausdorff target, x the target size (default 0.2)")
       ->check(number_in(1e-3, 10.0));
+  cmd->add_option("--volume-tolerance", a->volume_tolerance,
+                  "The check fails the run (nothing written) if the output's volume differs from the input's by "
+                  "more than this fraction (default 0.05; parts thinner than epsilon lose volume within it)")
+      ->check(number_in(0.0, 1e6));
   cmd->add_flag("--no-prisms", a->no_prisms, "Do not recombine prisms");
   cmd->add_flag("--no-pyramids", a->no_pyramids, "Do not recombine pyramids");
   cmd->add_option("--report", a->report, "Write every stage's counts, distances and times as JSON");

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "hexflow/datasets/catalog.h"
+#include "hexflow/datasets/model_tets.h"
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/geometry.h"
 #include "hexflow/engine/hexdom_mesh.h"
@@ -217,6 +218,23 @@ TEST_F(HostileInputs, LoneCarriageReturnsEndLinesAndEmptySurfacesAreRefused) {
     EXPECT_EQ(conv.code, 1) << name;
     EXPECT_FALSE(std::filesystem::exists(path("conv.off")));
   }
+}
+
+// A needle far thinner than the boundary tolerance (0.2 x the average edge): the border stays
+// within epsilon of it and still loses most of the volume. The check's input-volume test fails
+// the run instead of writing that mesh; --volume-tolerance lets it through on request.
+TEST_F(HostileInputs, PartsThinnerThanEpsilonFailTheVolumeCheck) {
+  datasets::ModelTetsParams p;
+  p.target_tets = 2000;
+  TetMesh m = datasets::make_model_tets("box", p).mesh;
+  for (Vec3& x : m.points) x = Vec3(x.x(), 1e-3 * x.y(), 1e-3 * x.z());
+  io::write_volume(path("needle.mesh"), to_hexdom(m), {});
+  expect_refused(path("needle.mesh"));
+  const test::CliRun r = test::run_hexflow({"mesh", path("needle.mesh"), "-o", path("out.mesh")});
+  EXPECT_NE(r.err.find("volume unlike the input's"), std::string::npos) << r.err;
+  const test::CliRun loose =
+      test::run_hexflow({"mesh", path("needle.mesh"), "-o", path("out.mesh"), "--volume-tolerance", "1", "--quiet"});
+  EXPECT_EQ(loose.code, 0) << loose.err;
 }
 
 // A size field that is zero or NaN somewhere is refused before the frame field.

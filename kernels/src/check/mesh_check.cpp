@@ -4,6 +4,7 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "check/cell_corners.h"
 #include "check/check_detail.h"
@@ -154,12 +155,16 @@ MeshCheckResult check_hexdom(const HexDomMesh& mesh, const MeshCheckParams& para
     const double ref = *params.input_volume;
     const double rel = std::abs(result.volume - ref) / std::max(std::abs(ref), 1e-300);
     if (!(rel <= params.input_volume_tolerance)) {
+      auto g = [](double x) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", x);
+        return std::string(buf);
+      };
       detail::tally(tallies, Violation::InputVolume).hit(0);
       result.violations[static_cast<std::size_t>(Violation::InputVolume)].first =
-          "volume " + std::to_string(result.volume) + " against the input's " + std::to_string(ref) +
-          " (relative difference " + std::to_string(rel) + ", tolerance " +
-          std::to_string(params.input_volume_tolerance) +
-          "; parts thinner than epsilon lose volume within the distance bound: a smaller --epsilon or --size)";
+          "volume " + g(result.volume) + " against the input's " + g(ref) + " (relative difference " + g(rel) +
+          ", tolerance " + g(params.input_volume_tolerance) +
+          "; a part thinner than epsilon loses volume within the distance bound: a smaller --epsilon or --size)";
     }
   }
   if (params.boundary) {
