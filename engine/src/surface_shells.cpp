@@ -22,16 +22,19 @@ double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 // Distance along the unit ray o + t d (t > 0) to triangle (a, b, c), or infinity (Moller-Trumbore).
+// Barycentric tests with a small margin: a ray through a shared edge must hit one of its two
+// triangles, and a spurious near-hit only shortens the reach (safe).
 double ray_hit(const Vec3& o, const Vec3& d, const Vec3& a, const Vec3& b, const Vec3& c) {
+  constexpr double kMargin = 1e-9;
   const Vec3 e1 = b - a, e2 = c - a, q = d.cross(e2);
   const double det = e1.dot(q);
   if (std::abs(det) < 1e-300) return std::numeric_limits<double>::infinity();
   const Vec3 s = o - a;
   const double u = s.dot(q) / det;
-  if (u < 0 || u > 1) return std::numeric_limits<double>::infinity();
+  if (u < -kMargin || u > 1 + kMargin) return std::numeric_limits<double>::infinity();
   const Vec3 r = s.cross(e1);
   const double v = d.dot(r) / det;
-  if (v < 0 || u + v > 1) return std::numeric_limits<double>::infinity();
+  if (v < -kMargin || u + v > 1 + kMargin) return std::numeric_limits<double>::infinity();
   const double t = e2.dot(r) / det;
   return t > 0 ? t : std::numeric_limits<double>::infinity();
 }
@@ -124,6 +127,7 @@ SurfaceShells analyze_shells(const TriSurface& surface) {
   // winding number outside it (-1 for a cavity shell, whose normals face the void it encloses).
   std::vector<double> w_out(out.count), w_in(out.count), w_own(out.count);
   std::vector<Vec3> p_out(out.count);
+  std::vector<std::uint8_t> misplaced(out.count, 0);
   oneapi::tbb::parallel_for(std::size_t{0}, out.count, [&](std::size_t s) {
     const auto [a, b, c] = corners(probe[s]);
     const Vec3 centroid = (a + b + c) / 3.0;
@@ -141,6 +145,9 @@ SurfaceShells analyze_shells(const TriSurface& surface) {
       }
     }
     const Vec3 po = centroid + reach_out * n, pi = centroid - reach_in * n;
+    // Exactly on the sides they stand for (a reach within rounding of the triangle would not be).
+    const int side = orient3d(a, b, c, a + n);
+    misplaced[s] = side == 0 || orient3d(a, b, c, po) != side || orient3d(a, b, c, pi) != -side;
     double so = 0, si = 0, own = 0;
     for (std::size_t s2 = 0; s2 < out.count; ++s2) {
       // A closed shell whose box holds neither point winds 0 times around both.
@@ -159,6 +166,11 @@ SurfaceShells analyze_shells(const TriSurface& surface) {
     p_out[s] = po;
   });
   for (std::size_t s = 0; s < out.count; ++s) {
+    if (misplaced[s]) {
+      out.problem = "the shell of triangle " + std::to_string(probe[s]) +
+                    ": no point next to its largest triangle is clear of the rest of the surface";
+      return out;
+    }
     const long wo = std::lround(w_out[s]), wi = std::lround(w_in[s]);
     if (wo != 0 || wi != 1) {
       out.problem = "the shell of triangle " + std::to_string(probe[s]) + " (" + std::to_string(s + 1) + " of " +

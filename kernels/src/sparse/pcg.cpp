@@ -192,16 +192,15 @@ PcgResult pcg(const LinearOperatorOf<T>& a, const Preconditioner& m, std::span<c
 
 }  // namespace
 
-template <>
-PcgResult solve_pcg(const LinearOperatorOf<double>& a, const Preconditioner& m, std::span<const double> b,
-                    std::span<double> x, const PcgParams& params, PcgWorkspaceOf<double>* workspace) {
+template <class T>
+PcgResult solve_pcg(const LinearOperatorOf<T>& a, const Preconditioner& m, std::span<const double> b,
+                    std::span<double> x, const PcgParams& params, PcgWorkspaceOf<T>* workspace) {
   return pcg(a, m, b, x, params, workspace);
 }
-template <>
-PcgResult solve_pcg(const LinearOperatorOf<float>& a, const Preconditioner& m, std::span<const double> b,
-                    std::span<double> x, const PcgParams& params, PcgWorkspaceOf<float>* workspace) {
-  return pcg(a, m, b, x, params, workspace);
-}
+template PcgResult solve_pcg(const LinearOperatorOf<double>&, const Preconditioner&, std::span<const double>,
+                             std::span<double>, const PcgParams&, PcgWorkspaceOf<double>*);
+template PcgResult solve_pcg(const LinearOperatorOf<float>&, const Preconditioner&, std::span<const double>,
+                             std::span<double>, const PcgParams&, PcgWorkspaceOf<float>*);
 
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
                     std::span<double> x, const PcgParams& params, PcgWorkspace* workspace) {

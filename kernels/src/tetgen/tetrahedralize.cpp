@@ -1,7 +1,9 @@
 #include "hexflow/kernels/tetgen/tetrahedralize.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/self_intersection.h"
@@ -64,7 +66,9 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   // to ~10 per surface vertex (grading away from a surface finer than the target: gear at 0.15,
   // 30.6 k); four times that bounds the work and leaves normal runs alone.
   if (params.radius_edge_ratio > 0) {
-    result.steiner_cap = static_cast<std::size_t>(5 * estimate) + 40 * surface.points.size() + 1000;
+    // TetGen reads the number as an int.
+    result.steiner_cap = std::min<std::size_t>(static_cast<std::size_t>(5 * estimate) + 40 * surface.points.size() + 1000,
+                                               std::numeric_limits<int>::max());
     sw += "S" + std::to_string(result.steiner_cap);
   }
   if (!params.split_boundary) sw += "Y";

@@ -97,12 +97,20 @@ using PcgWorkspace = PcgWorkspaceOf<double>;
 /// a block preconditioner that reads less than a stored z would), and the chunks' partial sums
 /// are added in chunk order: bitwise identical at any thread count.
 /// With T = float, p is rounded to float each iteration and the initial x to float precision
-/// (so that the first residual is exactly that of the x the iteration updates); x, r, the
+/// (so that the first residual is that of the x the iteration updates, up to the float
+/// rounding of A x0; exact for x0 = 0); x, r, the
 /// scalars and every sum stay double, so the recurrence residual drifts from the true one only
 /// by about float epsilon times |b|: fine for tolerances well above 1e-6, not for tighter ones.
 template <class T>
 PcgResult solve_pcg(const LinearOperatorOf<T>& a, const Preconditioner& m, std::span<const double> b,
                     std::span<double> x, const PcgParams& params, PcgWorkspaceOf<T>* workspace = nullptr);
+// Instantiated in pcg.cpp for these two only.
+extern template class LinearOperatorOf<double>;
+extern template class LinearOperatorOf<float>;
+extern template PcgResult solve_pcg(const LinearOperatorOf<double>&, const Preconditioner&, std::span<const double>,
+                                    std::span<double>, const PcgParams&, PcgWorkspaceOf<double>*);
+extern template PcgResult solve_pcg(const LinearOperatorOf<float>&, const Preconditioner&, std::span<const double>,
+                                    std::span<double>, const PcgParams&, PcgWorkspaceOf<float>*);
 
 /// The same with the Jacobi preconditioner x -> inv_diag .* x.
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
