@@ -12,6 +12,7 @@
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "support/cli_run.h"
+#include "support/surface_join.h"
 #include "support/temp_dir.h"
 
 namespace hexflow {
@@ -52,13 +53,7 @@ TriSurface box_surface(const Vec3& scale, const Vec3& offset) {
   return s;
 }
 
-TriSurface join(const TriSurface& a, const TriSurface& b) {
-  TriSurface s = a;
-  const index_t n = a.num_vertices();
-  s.points.insert(s.points.end(), b.points.begin(), b.points.end());
-  for (Tri t : b.tris) s.tris.push_back({t[0] + n, t[1] + n, t[2] + n});
-  return s;
-}
+TriSurface join(const TriSurface& a, const TriSurface& b) { return test::join_surfaces(a, b); }
 
 // A 1e6 translation changes nothing: the lattice of the box at the origin, moved.
 TEST_F(HostileInputs, HugeOffsetMeshesLikeTheOrigin) {

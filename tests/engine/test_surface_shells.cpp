@@ -2,6 +2,7 @@
 
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/engine/surface_shells.h"
+#include "support/surface_join.h"
 
 namespace hexflow {
 namespace {
@@ -15,13 +16,7 @@ TriSurface box(double scale, const Vec3& offset, bool inward = false) {
   return s;
 }
 
-TriSurface join(const TriSurface& a, const TriSurface& b) {
-  TriSurface s = a;
-  const index_t n = a.num_vertices();
-  s.points.insert(s.points.end(), b.points.begin(), b.points.end());
-  for (Tri t : b.tris) s.tris.push_back({t[0] + n, t[1] + n, t[2] + n});
-  return s;
-}
+TriSurface join(const TriSurface& a, const TriSurface& b) { return test::join_surfaces(a, b); }
 
 TEST(SurfaceShells, OneOutwardShellIsASolidWithoutCavities) {
   const TriSurface s = box(1, Vec3::Zero());
