@@ -1,6 +1,8 @@
 // Greedy selection (paper Algorithm 2): the sequential reference and the parallel version with
 // per-vertex reservations (docs Sec. 9.4, variant B), which decides exactly the same set.
+#include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,30 +21,6 @@ constexpr std::uint8_t kUndecided = 0, kIn = 1, kOut = 2;
 std::span<const index_t> corners_of(const Candidate& c) {
   return {c.corners.data(), static_cast<std::size_t>(num_corners(c.type))};
 }
-
-// vertex -> candidates touching it, ascending (count, exclusive scan, fill, sort each row).
-struct VertexIndex {
-  std::vector<std::size_t> offset;
-  std::vector<index_t> items;
-
-  VertexIndex(index_t nv, std::span<const Candidate> cands) : offset(std::size_t{nv} + 1, 0) {
-    auto count = std::make_unique<std::atomic<std::size_t>[]>(nv);
-    oneapi::tbb::parallel_for(std::size_t{0}, cands.size(), [&](std::size_t i) {
-      for (index_t v : corners_of(cands[i])) count[v].fetch_add(1, std::memory_order_relaxed);
-    });
-    for (index_t v = 0; v < nv; ++v) offset[std::size_t{v} + 1] = offset[v] + count[v].load(std::memory_order_relaxed);
-    items.resize(offset[nv]);
-    for (index_t v = 0; v < nv; ++v) count[v].store(offset[v], std::memory_order_relaxed);
-    oneapi::tbb::parallel_for(std::size_t{0}, cands.size(), [&](std::size_t i) {
-      for (index_t v : corners_of(cands[i])) items[count[v].fetch_add(1, std::memory_order_relaxed)] = static_cast<index_t>(i);
-    });
-    // The fill order depends on the schedule; sorting each row makes the index deterministic.
-    oneapi::tbb::parallel_for(index_t{0}, nv, [&](index_t v) {
-      std::sort(items.begin() + static_cast<std::ptrdiff_t>(offset[v]), items.begin() + static_cast<std::ptrdiff_t>(offset[std::size_t{v} + 1]));
-    });
-  }
-  std::span<const index_t> at(index_t v) const { return {items.data() + offset[v], offset[std::size_t{v} + 1] - offset[v]}; }
-};
 
 void atomic_min(std::atomic<index_t>& a, index_t x) {
   index_t cur = a.load(std::memory_order_relaxed);
@@ -73,13 +51,65 @@ std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<cons
 std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted) {
   const std::size_t n = sorted.size();
   HEXFLOW_ASSERT(n < kInvalid);
-  const VertexIndex index(num_vertices, sorted);
-  // state[i] is written only by i's own commit; a committing candidate reads only candidates
-  // sharing a vertex with it, and none of those commits in the same round (they would have had
-  // to win the same vertex reservation), so plain bytes are race-free between the loop barriers.
+  // Tets named by the candidates (core tets and face slivers): the owner arrays' size.
+  const std::size_t num_tets = oneapi::tbb::parallel_reduce(
+      oneapi::tbb::blocked_range<std::size_t>(0, n, kGrainCheap), std::size_t{0},
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r, std::size_t m) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          for (TetId t : sorted[i].tets) m = t == kInvalid ? m : std::max<std::size_t>(m, std::size_t{t} + 1);
+          for (TetId t : sorted[i].slivers) m = t == kInvalid ? m : std::max<std::size_t>(m, std::size_t{t} + 1);
+        }
+        return m;
+      },
+      [](std::size_t a, std::size_t b) { return std::max(a, b); });
+  // The accepted candidates at each vertex and the accepted owner of each tet (as a core tet, as a
+  // face sliver). Only a committing candidate writes them, at its own vertices and tets: no other
+  // candidate committing in the same round shares a vertex with it (each won its vertices'
+  // reservations), so no other reads or writes those entries then. The owners are read only in
+  // the reservation pass, after the commit pass's barrier.
+  std::vector<std::vector<index_t>> accepted_at(num_vertices);
+  std::vector<index_t> core_owner(num_tets, kInvalid), sliver_owner(num_tets, kInvalid);
   std::vector<std::uint8_t> state(n, kUndecided);
   auto reserve = std::make_unique<std::atomic<index_t>[]>(num_vertices);
   for (index_t v = 0; v < num_vertices; ++v) reserve[v].store(kInvalid, std::memory_order_relaxed);
+
+  // An accepted candidate g that is incompatible with h sinks h at once, whatever h's other
+  // neighbours do: g shares a vertex with h and was accepted while h was undecided, so g precedes
+  // h, and Algorithm 2 rejects h for it. Most candidates die this way (they share a tet with an
+  // accepted cell) without waiting for a reservation.
+  auto sunk_by_owner = [&](index_t h) {
+    const Candidate& c = sorted[h];
+    auto sinks = [&](index_t g) { return g != kInvalid && incompatible(c, sorted[g]); };
+    for (int i = 0; i < c.num_tets; ++i) {
+      const TetId t = c.tets[static_cast<std::size_t>(i)];
+      if (sinks(core_owner[t]) || sinks(sliver_owner[t])) return true;
+    }
+    for (TetId s : c.slivers)
+      if (s != kInvalid && (sinks(core_owner[s]) || sinks(sliver_owner[s]))) return true;
+    return false;
+  };
+  // The full test of Algorithm 2 against the accepted cells at h's corners.
+  auto conflicts = [&](index_t h) {
+    const Candidate& c = sorted[h];
+    const auto cc = corners_of(c);
+    for (std::size_t ci = 0; ci < cc.size(); ++ci)
+      for (index_t g : accepted_at[cc[ci]]) {
+        // A neighbour on several corners of c is tested at the first of them only.
+        const auto gc = corners_of(sorted[g]);
+        bool seen = false;
+        for (std::size_t j = 0; j < ci && !seen; ++j) seen = std::find(gc.begin(), gc.end(), cc[j]) != gc.end();
+        if (!seen && incompatible(c, sorted[g])) return true;
+      }
+    return false;
+  };
+  auto accept = [&](index_t h) {
+    const Candidate& c = sorted[h];
+    for (index_t v : corners_of(c)) accepted_at[v].push_back(h);
+    for (int i = 0; i < c.num_tets; ++i) core_owner[c.tets[static_cast<std::size_t>(i)]] = h;
+    for (TetId s : c.slivers)
+      if (s != kInvalid) sliver_owner[s] = h;
+  };
+
   // Windows of the sorted list bound the wasted reservations; every candidate before a window
   // is decided when it starts, so a win inside the window means all earlier neighbours are done.
   const std::size_t window = std::max<std::size_t>(4096, n / 64);
@@ -91,26 +121,19 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
     while (!live.empty()) {
       oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
         const index_t h = live[k];
+        if (sunk_by_owner(h)) {
+          state[h] = kOut;
+          return;
+        }
         for (index_t v : corners_of(sorted[h])) atomic_min(reserve[v], h);
       });
       oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
         const index_t h = live[k];
-        const Candidate& c = sorted[h];
-        for (index_t v : corners_of(c))
+        if (state[h] != kUndecided) return;
+        for (index_t v : corners_of(sorted[h]))
           if (reserve[v].load(std::memory_order_relaxed) != h) return;  // an earlier neighbour is undecided
-        std::uint8_t s = kIn;
-        const auto cc = corners_of(c);
-        for (std::size_t ci = 0; ci < cc.size() && s == kIn; ++ci)
-          for (index_t g : index.at(cc[ci])) {
-            if (g >= h) break;  // rows are ascending: the rest come after h in the order
-            if (state[g] != kIn) continue;
-            // A neighbour on several corners of c is tested at the first of them only.
-            const auto gc = corners_of(sorted[g]);
-            bool seen = false;
-            for (std::size_t j = 0; j < ci && !seen; ++j) seen = std::find(gc.begin(), gc.end(), cc[j]) != gc.end();
-            if (!seen && incompatible(c, sorted[g])) { s = kOut; break; }
-          }
-        state[h] = s;
+        state[h] = conflicts(h) ? kOut : kIn;
+        if (state[h] == kIn) accept(h);
       });
       oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
         for (index_t v : corners_of(sorted[live[k]])) reserve[v].store(kInvalid, std::memory_order_relaxed);
