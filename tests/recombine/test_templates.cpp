@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <set>
 
+#include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
 
 namespace hexflow {
@@ -15,6 +16,17 @@ TEST(RecombineTemplates, SymmetryGroups) {
   EXPECT_EQ(kernels::cell_symmetries(CellType::Hex).size(), 48u);
   EXPECT_EQ(kernels::cell_symmetries(CellType::Prism).size(), 12u);
   EXPECT_EQ(kernels::cell_symmetries(CellType::Pyramid).size(), 8u);
+}
+
+// The inline corner and quad counts agree with the cell tables they abbreviate.
+TEST(RecombineTemplates, CornerAndQuadCountsMatchTheCellTables) {
+  for (CellType t : kAllCellTypes) {
+    EXPECT_EQ(kernels::num_corners(t), cell_info(t).num_vertices);
+    if (t != CellType::Tet) {
+      EXPECT_EQ(kernels::num_quads(t), static_cast<int>(kernels::quad_faces(t).size()));
+    }
+  }
+  EXPECT_EQ(kernels::num_quads(CellType::Tet), 0);
 }
 
 TEST(RecombineTemplates, HexDecompositionCounts) {

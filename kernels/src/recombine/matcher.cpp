@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include "detail/quality.h"
 #include "hexflow/engine/progress.h"
@@ -68,28 +69,81 @@ int local_index(const Tet& t, index_t v) {
   return -1;
 }
 
+// A quad corner the walk tests once its last label is known: (corner, its two face neighbours)
+// and, where the three lie in the step's new tet, that tet's fourth label (else kNotInTet), so that
+// the tet's precomputed corner mask answers instead of the geometry.
+constexpr std::uint8_t kNotInTet = 0xff;
+struct StepCorner {
+  std::array<std::uint8_t, 3> c;
+  std::uint8_t fourth;
+};
+
+// A template as the matcher runs it: per root labelling the root-corner bits it needs, per step
+// its corners.
+struct Active {
+  std::uint8_t tid;
+  const Template* tp;
+  std::vector<std::uint16_t> need;
+  std::vector<std::vector<StepCorner>> step_corners;
+  std::uint8_t first_opposite;  // position in the root of the first step's opposite label
+};
+
+// The root's four neighbours (across its facets; kInvalid on the border) and their apices: every
+// labelling of every template starts its walk with one of them.
+struct RootNeighbours {
+  std::array<TetId, 4> tet;
+  std::array<index_t, 4> apex;
+};
+
 struct Matcher {
   const TetMesh& mesh;
   const TetAdjacency& adj;
   const RecombineParams& params;
   double max_dev;  // radians
-  double cos_bound;  // sin(max_dev) plus slack: see corners_plausible
+  double cos_bound;  // sin(max_dev) plus slack: see corner_plausible
+  std::vector<std::uint16_t> masks{};  // per tet, tet_corner_mask
 
   // Quad corners whose labels are all known (the root's before the walk, then each step's), against
   // the angle bound that finish() applies to every quad corner: a labelling with a corner off by
   // more cannot match, so its walk stops there. |angle - 90 deg| > max_dev <=> |cos| >
   // sin(max_dev); the slack keeps this on the safe side of finish()'s acos (it only drops what
   // finish() would reject; the mirror finish() may apply maps quad corners to quad corners).
-  bool corners_plausible(const std::vector<std::array<std::uint8_t, 3>>& corners, const std::array<index_t, 8>& phi) const {
+  bool corner_plausible(index_t a, index_t b, index_t c) const {
+    const Vec3& p = mesh.points[a];
+    const Vec3 u = mesh.points[b] - p, v = mesh.points[c] - p;
+    const double nu = u.norm(), nv = v.norm();
+    if (nu == 0 || nv == 0) return false;  // finish() counts a degenerate corner as the worst
+    return !(std::abs(u.dot(v)) > cos_bound * (nu * nv));
+  }
+  bool corners_plausible(const std::vector<StepCorner>& corners, const std::array<index_t, 8>& phi, TetId b) const {
     if (!(max_dev < std::numbers::pi / 2)) return true;
-    for (const auto& c : corners) {
-      const Vec3& p = mesh.points[phi[c[0]]];
-      const Vec3 u = mesh.points[phi[c[1]]] - p, v = mesh.points[phi[c[2]]] - p;
-      const double nu = u.norm(), nv = v.norm();
-      if (nu == 0 || nv == 0) return false;  // finish() counts a degenerate corner as the worst
-      if (std::abs(u.dot(v)) > cos_bound * (nu * nv)) return false;
+    for (const StepCorner& sc : corners) {
+      if (sc.fourth != kNotInTet) {
+        const Tet& bt = mesh.tets[b];
+        const int a = local_index(bt, phi[sc.c[0]]), d = local_index(bt, phi[sc.fourth]);
+        if (!((masks[b] >> (4 * a + d)) & 1u)) return false;
+      } else if (!corner_plausible(phi[sc.c[0]], phi[sc.c[1]], phi[sc.c[2]])) {
+        return false;
+      }
     }
     return true;
+  }
+  // The 12 corners of one tet (vertex a between the two vertices other than d) that pass the
+  // test above: bit 4a+d. A root's corners are tested once here instead of once per labelling
+  // and template (they were half of the matching time).
+  std::uint16_t tet_corner_mask(const Tet& t) const {
+    if (!(max_dev < std::numbers::pi / 2)) return 0xffff;
+    std::uint16_t m = 0;
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 4; ++d) {
+        if (d == a) continue;
+        int o[2], k = 0;
+        for (int x = 0; x < 4; ++x)
+          if (x != a && x != d) o[k++] = x;
+        if (corner_plausible(t[static_cast<std::size_t>(a)], t[static_cast<std::size_t>(o[0])], t[static_cast<std::size_t>(o[1])]))
+          m = static_cast<std::uint16_t>(m | (1u << (4 * a + d)));
+      }
+    return m;
   }
 
   // The tet across facet `lf` of `t`, or kInvalid on the border or a non-manifold facet.
@@ -101,17 +155,35 @@ struct Matcher {
     return n;
   }
 
-  void from_root(const Template& tp, std::uint8_t tid, TetId root, std::vector<Candidate>& out) const {
+  RootNeighbours neighbours(TetId t) const {
+    RootNeighbours r{};
+    for (int lf = 0; lf < 4; ++lf) {
+      r.apex[static_cast<std::size_t>(lf)] = kInvalid;
+      r.tet[static_cast<std::size_t>(lf)] = across(t, lf, &r.apex[static_cast<std::size_t>(lf)]);
+    }
+    return r;
+  }
+
+  void from_root(const Active& act, TetId root, const RootNeighbours& rn, std::vector<Candidate>& out) const {
+    const Template& tp = *act.tp;
+    const std::uint8_t tid = act.tid;
+    const std::uint16_t root_mask = masks[root];
     const Tet& rt = mesh.tets[root];
     const std::size_t n = tp.rep.tets.size();
     const int nc = num_corners(tp.type);
-    for (const LabelTet& perm : tp.root_labellings) {
+    for (std::size_t li = 0; li < tp.root_labellings.size(); ++li) {
+      const std::uint16_t need = act.need[li];
+      if ((root_mask & need) != need) continue;  // a root corner far from 90 degrees
+      const LabelTet& perm = tp.root_labellings[li];
+      // The first step's exits that need no labels (the loop below makes them again): the border,
+      // and a neighbour in a root role smaller than the root.
+      const TetId b0 = rn.tet[perm[act.first_opposite]];
+      if (b0 == kInvalid || (tp.root_orbit[tp.steps[0].to] && b0 < root)) continue;
       std::array<index_t, 8> phi;
       phi.fill(kInvalid);
       std::array<TetId, 7> node{};
       node[0] = root;
       for (int k = 0; k < 4; ++k) phi[tp.rep.tets[0][static_cast<std::size_t>(k)]] = rt[perm[static_cast<std::size_t>(k)]];
-      if (!corners_plausible(tp.root_corners, phi)) continue;
       std::uint32_t glued = 0;  // bitfield over node facets 4*i+lf: set when the facet is inside H
       bool ok = true;
       for (std::size_t si = 0; si < tp.steps.size(); ++si) {
@@ -119,7 +191,13 @@ struct Matcher {
         const TetId a = node[s.from];
         const int lf = local_index(mesh.tets[a], phi[s.opposite]);
         index_t apex = kInvalid;
-        const TetId b = lf < 0 ? kInvalid : across(a, lf, &apex);
+        TetId b = kInvalid;
+        if (s.from == 0 && lf >= 0) {
+          b = rn.tet[static_cast<std::size_t>(lf)];
+          apex = rn.apex[static_cast<std::size_t>(lf)];
+        } else if (lf >= 0) {
+          b = across(a, lf, &apex);
+        }
         if (b == kInvalid) { ok = false; break; }
         if (s.tree) {
           if (std::find(node.begin(), node.begin() + s.to, b) != node.begin() + s.to) { ok = false; break; }
@@ -129,7 +207,7 @@ struct Matcher {
             // Injectivity: a new label must reach a vertex not yet in the image of phi.
             if (std::find(phi.begin(), phi.end(), apex) != phi.end()) { ok = false; break; }
             phi[s.apex] = apex;
-            if (!corners_plausible(tp.step_corners[si], phi)) { ok = false; break; }
+            if (!corners_plausible(act.step_corners[si], phi, b)) { ok = false; break; }
           } else if (phi[s.apex] != apex) { ok = false; break; }
           node[s.to] = b;
         } else if (node[s.to] != b) { ok = false; break; }
@@ -255,6 +333,49 @@ struct Matcher {
   }
 };
 
+// Per root labelling of `tp`, the bits of Matcher::tet_corner_mask that its root corners need.
+std::vector<std::uint16_t> root_corner_needs(const Template& tp) {
+  std::vector<std::uint16_t> need;
+  for (const LabelTet& perm : tp.root_labellings) {
+    auto local = [&](std::uint8_t label) {
+      for (std::size_t k = 0; k < 4; ++k)
+        if (tp.rep.tets[0][k] == label) return static_cast<int>(perm[k]);
+      HEXFLOW_ASSERT(false);
+      return -1;
+    };
+    std::uint16_t m = 0;
+    for (const auto& c : tp.root_corners) {
+      const int a = local(c[0]), b = local(c[1]), d = 6 - a - b - local(c[2]);
+      m = static_cast<std::uint16_t>(m | (1u << (4 * a + d)));
+    }
+    need.push_back(m);
+  }
+  return need;
+}
+
+std::uint8_t first_opposite(const Template& tp) {
+  HEXFLOW_ASSERT(!tp.steps.empty() && tp.steps[0].from == 0 && tp.steps[0].tree);
+  const auto& r = tp.rep.tets[0];
+  return static_cast<std::uint8_t>(std::find(r.begin(), r.end(), tp.steps[0].opposite) - r.begin());
+}
+
+// Per step of `tp`, its corners, with the fourth label where the step's new tet holds the corner.
+std::vector<std::vector<StepCorner>> step_corner_plans(const Template& tp) {
+  std::vector<std::vector<StepCorner>> plans(tp.steps.size());
+  for (std::size_t si = 0; si < tp.steps.size(); ++si) {
+    const LabelTet& t = tp.rep.tets[tp.steps[si].to];
+    for (const auto& c : tp.step_corners[si]) {
+      StepCorner sc{c, kNotInTet};
+      const auto in_t = [&](std::uint8_t l) { return std::find(t.begin(), t.end(), l) != t.end(); };
+      if (in_t(c[0]) && in_t(c[1]) && in_t(c[2]))
+        for (std::uint8_t l : t)
+          if (l != c[0] && l != c[1] && l != c[2]) sc.fourth = l;
+      plans[si].push_back(sc);
+    }
+  }
+  return plans;
+}
+
 bool same_primitive(const Candidate& a, const Candidate& b) { return a.type == b.type && a.tets == b.tets; }
 
 // Sorting key of deduplication: the primitive, then the best of its labellings.
@@ -267,8 +388,6 @@ bool dedup_less(const Candidate& a, const Candidate& b) {
 
 }  // namespace
 
-int num_corners(CellType type) { return cell_info(type).num_vertices; }
-int num_quads(CellType type) { return static_cast<int>(quad_faces(type).size()); }
 
 bool precedes(const Candidate& a, const Candidate& b) {
   // Type order hex < prism < pyramid (CellType numbers them 1, 2, 3). Then the error ascending:
@@ -282,12 +401,15 @@ bool precedes(const Candidate& a, const Candidate& b) {
 std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params) {
   HEXFLOW_ASSERT(adj.opposite.size() == 4 * mesh.tets.size());
   const double max_dev = params.max_angle_deviation_deg * std::numbers::pi / 180.0;
-  const Matcher m{mesh, adj, params, max_dev, std::sin(max_dev) + 1e-9};
-  std::vector<std::pair<std::uint8_t, const Template*>> active;  // (template id, template)
+  Matcher m{mesh, adj, params, max_dev, std::sin(max_dev) + 1e-9};
+  m.masks.resize(mesh.tets.size());
+  oneapi::tbb::parallel_for(std::size_t{0}, mesh.tets.size(), [&](std::size_t t) { m.masks[t] = m.tet_corner_mask(mesh.tets[t]); });
+  std::vector<Active> active;
   auto enable = [&](CellType t, bool on) {
     if (!on) return;
     const auto& ts = templates(t);
-    for (std::size_t i = 0; i < ts.size(); ++i) active.push_back({static_cast<std::uint8_t>(i), &ts[i]});
+    for (std::size_t i = 0; i < ts.size(); ++i)
+      active.push_back({static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), first_opposite(ts[i])});
   };
   enable(CellType::Hex, params.hexes);
   enable(CellType::Prism, params.prisms);
@@ -302,7 +424,8 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
     const std::size_t end = std::min(nt, (ci + 1) * kMatchGrain);
     for (std::size_t t = ci * kMatchGrain; t < end; ++t) {
       local.clear();
-      for (const auto& [tid, tp] : active) m.from_root(*tp, tid, static_cast<TetId>(t), local);
+      const RootNeighbours rn = m.neighbours(static_cast<TetId>(t));
+      for (const Active& a : active) m.from_root(a, static_cast<TetId>(t), rn, local);
       // A primitive is found once per root automorphism: keep one copy per root already here.
       std::sort(local.begin(), local.end(), dedup_less);
       local.erase(std::unique(local.begin(), local.end(), same_primitive), local.end());

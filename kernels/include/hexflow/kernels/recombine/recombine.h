@@ -43,8 +43,15 @@ struct Candidate {
 };
 
 /// Number of vertices and quad faces of a candidate's cell type.
-int num_corners(CellType type);
-int num_quads(CellType type);
+/// (Inline: the selection asks for it in every inner loop.)
+inline int num_corners(CellType type) {
+  constexpr int kCorners[4] = {4, 8, 6, 5};  // CellType order: tet, hex, prism, pyramid
+  return kCorners[static_cast<std::size_t>(type)];
+}
+inline int num_quads(CellType type) {
+  constexpr int kQuads[4] = {0, 6, 3, 1};
+  return kQuads[static_cast<std::size_t>(type)];
+}
 
 /// The total order of Algorithm 2: hexes before prisms before pyramids, then smaller error
 /// first (best shaped first: the paper's "decreasing Q" read as a quality, here an error), then
