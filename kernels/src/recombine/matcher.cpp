@@ -86,13 +86,21 @@ struct Active {
   std::vector<std::uint16_t> need;
   std::vector<std::vector<StepCorner>> step_corners;
   std::uint8_t first_opposite;  // position in the root of the first step's opposite label
+  // Per root labelling: the root facet its first step crosses, and the bits of that neighbour's
+  // corner mask (in the root's numbering, RootNeighbours::mask) its first step's corners need.
+  std::vector<std::uint8_t> first_facet;
+  std::vector<std::uint16_t> first_need;
 };
 
-// The root's four neighbours (across its facets; kInvalid on the border) and their apices: every
-// labelling of every template starts its walk with one of them.
+// The root's four neighbours (across its facets; kInvalid on the border), their apices, and their
+// corner masks renumbered by the root: across facet lf the neighbour's vertices are the root's
+// with the apex in place lf, so a bit 4a+d of `mask[lf]` speaks of root places a and d. Every
+// labelling of every template starts its walk with one of these neighbours, and most walks end
+// there: testing the first step's corners for all labellings at once costs a few bit operations.
 struct RootNeighbours {
   std::array<TetId, 4> tet;
   std::array<index_t, 4> apex;
+  std::array<std::uint16_t, 4> mask;
 };
 
 struct Matcher {
@@ -157,9 +165,21 @@ struct Matcher {
 
   RootNeighbours neighbours(TetId t) const {
     RootNeighbours r{};
-    for (int lf = 0; lf < 4; ++lf) {
-      r.apex[static_cast<std::size_t>(lf)] = kInvalid;
-      r.tet[static_cast<std::size_t>(lf)] = across(t, lf, &r.apex[static_cast<std::size_t>(lf)]);
+    const Tet& rt = mesh.tets[t];
+    for (std::size_t lf = 0; lf < 4; ++lf) {
+      r.apex[lf] = kInvalid;
+      r.tet[lf] = across(t, static_cast<int>(lf), &r.apex[lf]);
+      r.mask[lf] = 0;
+      if (r.tet[lf] == kInvalid) continue;
+      const Tet& bt = mesh.tets[r.tet[lf]];
+      std::array<int, 4> place{};  // root place -> the neighbour's local index
+      for (std::size_t i = 0; i < 4; ++i) place[i] = local_index(bt, i == lf ? r.apex[lf] : rt[i]);
+      if (std::find(place.begin(), place.end(), -1) != place.end()) continue;  // not a tet neighbour
+      const std::uint16_t bm = masks[r.tet[lf]];
+      for (int a = 0; a < 4; ++a)
+        for (int d = 0; d < 4; ++d)
+          if (a != d && ((bm >> (4 * place[static_cast<std::size_t>(a)] + place[static_cast<std::size_t>(d)])) & 1u))
+            r.mask[lf] = static_cast<std::uint16_t>(r.mask[lf] | (1u << (4 * a + d)));
     }
     return r;
   }
@@ -177,8 +197,10 @@ struct Matcher {
       const LabelTet& perm = tp.root_labellings[li];
       // The first step's exits that need no labels (the loop below makes them again): the border,
       // and a neighbour in a root role smaller than the root.
-      const TetId b0 = rn.tet[perm[act.first_opposite]];
+      const std::size_t lf0 = act.first_facet[li];
+      const TetId b0 = rn.tet[lf0];
       if (b0 == kInvalid || (tp.root_orbit[tp.steps[0].to] && b0 < root)) continue;
+      if ((rn.mask[lf0] & act.first_need[li]) != act.first_need[li]) continue;  // a first-step corner
       std::array<index_t, 8> phi;
       phi.fill(kInvalid);
       std::array<TetId, 7> node{};
@@ -359,6 +381,28 @@ std::uint8_t first_opposite(const Template& tp) {
   return static_cast<std::uint8_t>(std::find(r.begin(), r.end(), tp.steps[0].opposite) - r.begin());
 }
 
+// Active::first_facet and first_need of `tp` whose first step's corners are `plan`.
+void first_step_needs(const Template& tp, const std::vector<StepCorner>& plan, std::uint8_t opp,
+                      std::vector<std::uint8_t>& facet, std::vector<std::uint16_t>& need) {
+  const WalkStep& s0 = tp.steps[0];
+  for (const LabelTet& perm : tp.root_labellings) {
+    const std::uint8_t lf0 = perm[opp];
+    // A label's root place: the apex takes the place of the crossed facet's opposite vertex.
+    auto place = [&](std::uint8_t label) {
+      if (label == s0.apex) return static_cast<int>(lf0);
+      for (std::size_t k = 0; k < 4; ++k)
+        if (tp.rep.tets[0][k] == label) return static_cast<int>(perm[k]);
+      HEXFLOW_ASSERT(false);
+      return -1;
+    };
+    std::uint16_t m = 0;
+    for (const StepCorner& sc : plan)
+      if (sc.fourth != kNotInTet) m = static_cast<std::uint16_t>(m | (1u << (4 * place(sc.c[0]) + place(sc.fourth))));
+    facet.push_back(lf0);
+    need.push_back(m);
+  }
+}
+
 // Per step of `tp`, its corners, with the fourth label where the step's new tet holds the corner.
 std::vector<std::vector<StepCorner>> step_corner_plans(const Template& tp) {
   std::vector<std::vector<StepCorner>> plans(tp.steps.size());
@@ -408,8 +452,11 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
   auto enable = [&](CellType t, bool on) {
     if (!on) return;
     const auto& ts = templates(t);
-    for (std::size_t i = 0; i < ts.size(); ++i)
-      active.push_back({static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), first_opposite(ts[i])});
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      Active a{static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), first_opposite(ts[i]), {}, {}};
+      first_step_needs(ts[i], a.step_corners[0], a.first_opposite, a.first_facet, a.first_need);
+      active.push_back(std::move(a));
+    }
   };
   enable(CellType::Hex, params.hexes);
   enable(CellType::Prism, params.prisms);
