@@ -23,6 +23,11 @@ add_executable(bm_pointset micro/bm_pointset.cpp)
 target_link_libraries(bm_pointset PRIVATE hexflow::graph hexflow::datasets benchmark::benchmark)
 hexflow_set_warnings(bm_pointset)
 
+# A large T' stand-in for the recombination (TetGen's Delaunay of a jittered lattice).
+add_executable(hexflow-bench-jittered runners/jittered_delaunay.cpp)
+target_link_libraries(hexflow-bench-jittered PRIVATE hexflow::engine TetGen::TetGen fmt::fmt)
+hexflow_set_warnings(hexflow-bench-jittered)
+
 add_executable(bm_recombine micro/bm_recombine.cpp)
 target_link_libraries(bm_recombine PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
 hexflow_set_warnings(bm_recombine)
