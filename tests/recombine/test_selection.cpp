@@ -106,6 +106,25 @@ TEST(RecombineCompatibility, Remark3ConfigurationRejectedBySelection) {
   EXPECT_EQ(par, seq);
 }
 
+// Hand-made candidates whose tet ids say nothing about their corners: two far-apart hexes with
+// the same tet ids are compatible (no shared corner), and a candidate without tet ids is legal
+// input too. The parallel selection must agree (and, under TSan, not race on the tet owners).
+TEST(RecombineSelection, TetIdsSharedWithoutCornersDoNotConflict) {
+  std::vector<Candidate> cands = {kUnit, hex({10, 11, 12, 13, 14, 15, 16, 17}, 1000),
+                                  hex({20, 21, 22, 23, 24, 25, 26, 27}, 1000)};
+  cands[2].error = 1;
+  cands[2].tets.fill(kInvalid);
+  cands.push_back(hex({30, 31, 32, 33, 34, 35, 36, 37}, 1002));
+  cands.back().error = 2;
+  std::sort(cands.begin(), cands.end(), kernels::precedes);
+  const auto seq = kernels::select_sequential(100, cands);
+  EXPECT_EQ(seq, std::vector<std::uint8_t>(cands.size(), 1));
+  for (int threads : {1, 2, 4}) {
+    oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    EXPECT_EQ(kernels::select_parallel(100, cands), seq) << threads << " threads";
+  }
+}
+
 // Meshes with many overlapping candidates: perturbed grids with loose angle limits.
 std::vector<TetMesh> random_inputs() {
   std::vector<TetMesh> out;

@@ -174,7 +174,9 @@ struct Matcher {
       const Tet& bt = mesh.tets[r.tet[lf]];
       std::array<int, 4> place{};  // root place -> the neighbour's local index
       for (std::size_t i = 0; i < 4; ++i) place[i] = local_index(bt, i == lf ? r.apex[lf] : rt[i]);
-      if (std::find(place.begin(), place.end(), -1) != place.end()) continue;  // not a tet neighbour
+      // The neighbour across a facet holds its three vertices and the apex (the adjacency's
+      // contract); a violation would make the masks below answer for the wrong corners.
+      HEXFLOW_ASSERT(std::find(place.begin(), place.end(), -1) == place.end());
       const std::uint16_t bm = masks[r.tet[lf]];
       for (int a = 0; a < 4; ++a)
         for (int d = 0; d < 4; ++d)

@@ -62,30 +62,38 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
         return m;
       },
       [](std::size_t a, std::size_t b) { return std::max(a, b); });
-  // The accepted candidates at each vertex and the accepted owner of each tet (as a core tet, as a
-  // face sliver). Only a committing candidate writes them, at its own vertices and tets: no other
-  // candidate committing in the same round shares a vertex with it (each won its vertices'
-  // reservations), so no other reads or writes those entries then. The owners are read only in
-  // the reservation pass, after the commit pass's barrier.
+  // The accepted candidates at each vertex: only a committing candidate writes them, at its own
+  // vertices, and no other candidate committing in the same round shares a vertex with it (each
+  // won its vertices' reservations), so no other reads or writes those rows then.
+  // The accepted owner of each tet (as a core tet, as a face sliver): written in the commit pass,
+  // read only in the reservation pass after its barrier. Matched candidates sharing a tet share its
+  // vertices, so one writer per entry and round; hand-made ones may share a tet id without a
+  // vertex, hence relaxed atomics (any accepted value is a valid hint).
   std::vector<std::vector<index_t>> accepted_at(num_vertices);
   std::vector<index_t> core_owner(num_tets, kInvalid), sliver_owner(num_tets, kInvalid);
+  auto owner = [](std::vector<index_t>& o, TetId t) { return std::atomic_ref<index_t>(o[t]).load(std::memory_order_relaxed); };
+  auto set_owner = [](std::vector<index_t>& o, TetId t, index_t h) { std::atomic_ref<index_t>(o[t]).store(h, std::memory_order_relaxed); };
   std::vector<std::uint8_t> state(n, kUndecided);
   auto reserve = std::make_unique<std::atomic<index_t>[]>(num_vertices);
   for (index_t v = 0; v < num_vertices; ++v) reserve[v].store(kInvalid, std::memory_order_relaxed);
 
   // An accepted candidate g that is incompatible with h sinks h at once, whatever h's other
-  // neighbours do: g shares a vertex with h and was accepted while h was undecided, so g precedes
-  // h, and Algorithm 2 rejects h for it. Most candidates die this way (they share a tet with an
-  // accepted cell) without waiting for a reservation.
+  // neighbours do: incompatible() needs two shared corners (its first test), so g shares a vertex
+  // with h and was accepted while h was undecided, which means g precedes h (h was live, so it
+  // held that vertex's reservation against anything later), and Algorithm 2 rejects h for it.
+  // Most candidates die this way (they share a tet with an accepted cell) without waiting for a
+  // reservation.
   auto sunk_by_owner = [&](index_t h) {
     const Candidate& c = sorted[h];
-    auto sinks = [&](index_t g) { return g != kInvalid && incompatible(c, sorted[g]); };
-    for (int i = 0; i < c.num_tets; ++i) {
-      const TetId t = c.tets[static_cast<std::size_t>(i)];
-      if (sinks(core_owner[t]) || sinks(sliver_owner[t])) return true;
-    }
+    auto sinks = [&](TetId t) {
+      if (t == kInvalid) return false;
+      const index_t g = owner(core_owner, t), gs = owner(sliver_owner, t);
+      return (g != kInvalid && incompatible(c, sorted[g])) || (gs != kInvalid && incompatible(c, sorted[gs]));
+    };
+    for (int i = 0; i < c.num_tets; ++i)
+      if (sinks(c.tets[static_cast<std::size_t>(i)])) return true;
     for (TetId s : c.slivers)
-      if (s != kInvalid && (sinks(core_owner[s]) || sinks(sliver_owner[s]))) return true;
+      if (sinks(s)) return true;
     return false;
   };
   // The full test of Algorithm 2 against the accepted cells at h's corners.
@@ -105,9 +113,10 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   auto accept = [&](index_t h) {
     const Candidate& c = sorted[h];
     for (index_t v : corners_of(c)) accepted_at[v].push_back(h);
-    for (int i = 0; i < c.num_tets; ++i) core_owner[c.tets[static_cast<std::size_t>(i)]] = h;
+    for (int i = 0; i < c.num_tets; ++i)
+      if (c.tets[static_cast<std::size_t>(i)] != kInvalid) set_owner(core_owner, c.tets[static_cast<std::size_t>(i)], h);
     for (TetId s : c.slivers)
-      if (s != kInvalid) sliver_owner[s] = h;
+      if (s != kInvalid) set_owner(sliver_owner, s, h);
   };
 
   // Windows of the sorted list bound the wasted reservations; every candidate before a window

@@ -71,8 +71,10 @@ bool incompatible(const Candidate& a, const Candidate& b);
 std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<const Candidate> sorted);
 
 /// The same selection computed in parallel with per-vertex reservations (docs Sec. 9.4 variant B):
-/// a candidate is decided only once every preceding candidate sharing a vertex is decided, so the
-/// result equals select_sequential at any thread count.
+/// a candidate is accepted only once every preceding candidate sharing a vertex is decided, and
+/// rejected either then or as soon as an accepted cell owning one of its tets or slivers
+/// conflicts with it (that cell precedes it), so the result equals select_sequential at any
+/// thread count.
 std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted);
 
 struct RecombineStats {
