@@ -85,18 +85,24 @@ struct Active {
   const Template* tp;
   std::vector<std::uint16_t> need;
   std::vector<std::vector<StepCorner>> step_corners;
-  std::uint8_t first_opposite;  // position in the root of the first step's opposite label
-  // Per root labelling: the root facet its first step crosses, and the bits of that neighbour's
-  // corner mask (in the root's numbering, RootNeighbours::mask) its first step's corners need.
-  std::vector<std::uint8_t> first_facet;
-  std::vector<std::uint16_t> first_need;
+  // Per root labelling, its walk's tree steps out of the root (the BFS's first, up to 4): the root
+  // facet each crosses, whether the tet it reaches is in a root role (canonical-root test), and
+  // the bits of that neighbour's corner mask (in the root's numbering, RootNeighbours::mask) its
+  // corners need. They are tested before any walk, exactly as the walk would test them.
+  struct RootStep {
+    std::uint8_t facet;
+    bool orbit;
+    std::uint16_t need;
+  };
+  std::size_t num_root_steps = 0;
+  std::vector<std::array<RootStep, 4>> root_steps;
 };
 
 // The root's four neighbours (across its facets; kInvalid on the border), their apices, and their
 // corner masks renumbered by the root: across facet lf the neighbour's vertices are the root's
 // with the apex in place lf, so a bit 4a+d of `mask[lf]` speaks of root places a and d. Every
-// labelling of every template starts its walk with one of these neighbours, and most walks end
-// there: testing the first step's corners for all labellings at once costs a few bit operations.
+// labelling of every template starts its walk with these neighbours, and most walks end there:
+// testing those steps' corners for all labellings at once costs a few bit operations.
 struct RootNeighbours {
   std::array<TetId, 4> tet;
   std::array<index_t, 4> apex;
@@ -197,12 +203,15 @@ struct Matcher {
       const std::uint16_t need = act.need[li];
       if ((root_mask & need) != need) continue;  // a root corner far from 90 degrees
       const LabelTet& perm = tp.root_labellings[li];
-      // The first step's exits that need no labels (the loop below makes them again): the border,
-      // and a neighbour in a root role smaller than the root.
-      const std::size_t lf0 = act.first_facet[li];
-      const TetId b0 = rn.tet[lf0];
-      if (b0 == kInvalid || (tp.root_orbit[tp.steps[0].to] && b0 < root)) continue;
-      if ((rn.mask[lf0] & act.first_need[li]) != act.first_need[li]) continue;  // a first-step corner
+      // The steps out of the root, without labels (the walk below makes the same tests again):
+      // the border, a neighbour in a root role smaller than the root, a corner far from 90 degrees.
+      bool pass = true;
+      for (std::size_t j = 0; j < act.num_root_steps && pass; ++j) {
+        const Active::RootStep& rs = act.root_steps[li][j];
+        const TetId b = rn.tet[rs.facet];
+        pass = b != kInvalid && !(rs.orbit && b < root) && (rn.mask[rs.facet] & rs.need) == rs.need;
+      }
+      if (!pass) continue;
       std::array<index_t, 8> phi;
       phi.fill(kInvalid);
       std::array<TetId, 7> node{};
@@ -377,31 +386,33 @@ std::vector<std::uint16_t> root_corner_needs(const Template& tp) {
   return need;
 }
 
-std::uint8_t first_opposite(const Template& tp) {
-  HEXFLOW_ASSERT(!tp.steps.empty() && tp.steps[0].from == 0 && tp.steps[0].tree);
-  const auto& r = tp.rep.tets[0];
-  return static_cast<std::uint8_t>(std::find(r.begin(), r.end(), tp.steps[0].opposite) - r.begin());
-}
-
-// Active::first_facet and first_need of `tp` whose first step's corners are `plan`.
-void first_step_needs(const Template& tp, const std::vector<StepCorner>& plan, std::uint8_t opp,
-                      std::vector<std::uint8_t>& facet, std::vector<std::uint16_t>& need) {
-  const WalkStep& s0 = tp.steps[0];
+// Active::num_root_steps and root_steps of `tp`, whose steps' corners are `plans`.
+void root_step_needs(const Template& tp, const std::vector<std::vector<StepCorner>>& plans, Active& act) {
+  act.num_root_steps = 0;
+  while (act.num_root_steps < tp.steps.size() && tp.steps[act.num_root_steps].from == 0 && tp.steps[act.num_root_steps].tree)
+    ++act.num_root_steps;
+  HEXFLOW_ASSERT(act.num_root_steps >= 1 && act.num_root_steps <= 4);
+  const LabelTet& r = tp.rep.tets[0];
   for (const LabelTet& perm : tp.root_labellings) {
-    const std::uint8_t lf0 = perm[opp];
-    // A label's root place: the apex takes the place of the crossed facet's opposite vertex.
-    auto place = [&](std::uint8_t label) {
-      if (label == s0.apex) return static_cast<int>(lf0);
-      for (std::size_t k = 0; k < 4; ++k)
-        if (tp.rep.tets[0][k] == label) return static_cast<int>(perm[k]);
-      HEXFLOW_ASSERT(false);
-      return -1;
-    };
-    std::uint16_t m = 0;
-    for (const StepCorner& sc : plan)
-      if (sc.fourth != kNotInTet) m = static_cast<std::uint16_t>(m | (1u << (4 * place(sc.c[0]) + place(sc.fourth))));
-    facet.push_back(lf0);
-    need.push_back(m);
+    std::array<Active::RootStep, 4> steps{};
+    for (std::size_t j = 0; j < act.num_root_steps; ++j) {
+      const WalkStep& st = tp.steps[j];
+      const auto opp = static_cast<std::size_t>(std::find(r.begin(), r.end(), st.opposite) - r.begin());
+      const std::uint8_t lf = perm[opp];
+      // A label's root place: the apex takes the place of the crossed facet's opposite vertex.
+      auto place = [&](std::uint8_t label) {
+        if (label == st.apex) return static_cast<int>(lf);
+        for (std::size_t k = 0; k < 4; ++k)
+          if (r[k] == label) return static_cast<int>(perm[k]);
+        HEXFLOW_ASSERT(false);
+        return -1;
+      };
+      std::uint16_t m = 0;
+      for (const StepCorner& sc : plans[j])
+        if (sc.fourth != kNotInTet) m = static_cast<std::uint16_t>(m | (1u << (4 * place(sc.c[0]) + place(sc.fourth))));
+      steps[j] = {lf, tp.root_orbit[st.to] != 0, m};
+    }
+    act.root_steps.push_back(steps);
   }
 }
 
@@ -455,8 +466,8 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
     if (!on) return;
     const auto& ts = templates(t);
     for (std::size_t i = 0; i < ts.size(); ++i) {
-      Active a{static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), first_opposite(ts[i]), {}, {}};
-      first_step_needs(ts[i], a.step_corners[0], a.first_opposite, a.first_facet, a.first_need);
+      Active a{static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), 0, {}};
+      root_step_needs(ts[i], a.step_corners, a);
       active.push_back(std::move(a));
     }
   };
