@@ -366,16 +366,19 @@ struct Matcher {
   }
 };
 
+// The place in the mesh root tet of one of the root's labels under a root labelling.
+int root_place(const Template& tp, const LabelTet& perm, std::uint8_t label) {
+  const LabelTet& r = tp.rep.tets[0];
+  const auto k = static_cast<std::size_t>(std::find(r.begin(), r.end(), label) - r.begin());
+  HEXFLOW_ASSERT(k < 4);
+  return perm[k];
+}
+
 // Per root labelling of `tp`, the bits of Matcher::tet_corner_mask that its root corners need.
 std::vector<std::uint16_t> root_corner_needs(const Template& tp) {
   std::vector<std::uint16_t> need;
   for (const LabelTet& perm : tp.root_labellings) {
-    auto local = [&](std::uint8_t label) {
-      for (std::size_t k = 0; k < 4; ++k)
-        if (tp.rep.tets[0][k] == label) return static_cast<int>(perm[k]);
-      HEXFLOW_ASSERT(false);
-      return -1;
-    };
+    auto local = [&](std::uint8_t label) { return root_place(tp, perm, label); };
     std::uint16_t m = 0;
     for (const auto& c : tp.root_corners) {
       const int a = local(c[0]), b = local(c[1]), d = 6 - a - b - local(c[2]);
@@ -400,13 +403,7 @@ void root_step_needs(const Template& tp, const std::vector<std::vector<StepCorne
       const auto opp = static_cast<std::size_t>(std::find(r.begin(), r.end(), st.opposite) - r.begin());
       const std::uint8_t lf = perm[opp];
       // A label's root place: the apex takes the place of the crossed facet's opposite vertex.
-      auto place = [&](std::uint8_t label) {
-        if (label == st.apex) return static_cast<int>(lf);
-        for (std::size_t k = 0; k < 4; ++k)
-          if (r[k] == label) return static_cast<int>(perm[k]);
-        HEXFLOW_ASSERT(false);
-        return -1;
-      };
+      auto place = [&](std::uint8_t label) { return label == st.apex ? static_cast<int>(lf) : root_place(tp, perm, label); };
       std::uint16_t m = 0;
       for (const StepCorner& sc : plans[j])
         if (sc.fourth != kNotInTet) m = static_cast<std::uint16_t>(m | (1u << (4 * place(sc.c[0]) + place(sc.fourth))));
