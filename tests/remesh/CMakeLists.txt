@@ -3,8 +3,11 @@ hexflow_add_test(test_remesh
   test_aabb_queries.cpp
   test_remesh_boundary.cpp
   test_constrained_delaunay.cpp
+  test_refinement_distances.cpp
 )
 target_link_libraries(test_remesh PRIVATE hexflow::kernels hexflow::datasets)
+# The refinement trackers are the kernel's detail: their test reads the private header.
+target_include_directories(test_remesh PRIVATE ${PROJECT_SOURCE_DIR}/kernels/src)
 
 # The pipeline up to T' on whole models. The catalog models run in the Release and the
 # ASan+UBSan passes (the CAD parts, label "models", take minutes under ASan); the shared datasets

@@ -38,15 +38,42 @@ void SampleToBorder::update(const std::vector<Tri>& tris, const TriangleBvh& tre
     nearest_.assign(samples_.size(), TriKey{kInvalid, kInvalid, kInvalid});
   }
   const bool all = first_;
+  measured_.assign(samples_.size(), 0);
   oneapi::tbb::parallel_for(Range(0, samples_.size(), kGrainQuery), [&](const Range& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       if (!all && bound_[i] <= epsilon && alive.count(nearest_[i])) continue;
       const ClosestPoint cp = tree.closest_point(samples_[i]);
       bound_[i] = std::sqrt(cp.sq_dist);
       nearest_[i] = cp.tri == kInvalid ? TriKey{kInvalid, kInvalid, kInvalid} : TriKey::of(tris[cp.tri]);
+      measured_[i] = 1;
     }
   });
   first_ = false;
+}
+
+double SampleToBorder::exact_max(const std::vector<Tri>& tris, const TriangleBvh& tree) {
+  auto max_where = [&](auto keep) {
+    return oneapi::tbb::parallel_reduce(
+        Range(0, bound_.size(), kGrainCheap), 0.0,
+        [&](const Range& r, double m) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i)
+            if (keep(i)) m = std::max(m, bound_[i]);
+          return m;
+        },
+        [](double a, double b) { return std::max(a, b); });
+  };
+  const double exact = max_where([&](std::size_t i) { return measured_[i] != 0; });
+  // A kept bound is at least the sample's distance now: at or below `exact` it cannot win.
+  oneapi::tbb::parallel_for(Range(0, bound_.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      if (!measured_[i] && bound_[i] > exact) {
+        const ClosestPoint cp = tree.closest_point(samples_[i]);
+        bound_[i] = std::sqrt(cp.sq_dist);
+        nearest_[i] = cp.tri == kInvalid ? TriKey{kInvalid, kInvalid, kInvalid} : TriKey::of(tris[cp.tri]);
+        measured_[i] = 2;
+      }
+  });
+  return std::max(exact, max_where([&](std::size_t i) { return measured_[i] == 2; }));
 }
 
 double SampleToBorder::max() const {

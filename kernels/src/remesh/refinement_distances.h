@@ -32,11 +32,16 @@ class SampleToBorder {
   void update(const std::vector<Tri>& tris, const TriangleBvh& tree, double epsilon);
   const std::vector<double>& bound() const { return bound_; }  ///< exact above epsilon
   double max() const;
+  /// The exact max distance to the border `tris` of the last update (`tree` its BVH): the samples
+  /// measured then are exact, and only a kept bound above their max can hide a larger value,
+  /// so only those are measured again (a handful, against all samples for a fresh pass).
+  double exact_max(const std::vector<Tri>& tris, const TriangleBvh& tree);
 
  private:
   const std::vector<Vec3>& samples_;
   std::vector<double> bound_;
   std::vector<TriKey> nearest_;
+  std::vector<std::uint8_t> measured_;  ///< by the last update
   bool first_ = true;
 };
 

@@ -56,11 +56,16 @@ double max_of(const std::vector<double>& v) {
       [](double a, double b) { return std::max(a, b); });
 }
 
-// dist1: the border sampled at epsilon, measured against dT.
-double border_to_surface(const std::vector<Vec3>& seeds, const std::vector<Tri>& tris, const SolidClassifier& solid,
-                         double spacing) {
-  if (tris.empty()) return 0;
-  return max_of(distances(sample_triangles(seeds, tris, spacing), solid.tree()));
+// The corners' part of dist1 (the border sampled at epsilon, against dT): the distance to dT
+// of every seed a triangle uses; BorderToSurface measures the rest of the samples.
+double corners_to_surface(const std::vector<Vec3>& seeds, const std::vector<Tri>& tris, const SolidClassifier& solid) {
+  std::vector<std::uint8_t> used(seeds.size(), 0);
+  for (const Tri& t : tris)
+    for (index_t v : t) used[v] = 1;
+  std::vector<Vec3> corners;
+  for (std::size_t v = 0; v < seeds.size(); ++v)
+    if (used[v]) corners.push_back(seeds[v]);
+  return max_of(distances(corners, solid.tree()));
 }
 
 HausdorffDistances relative(double d1, double d2, double diagonal) {
@@ -212,6 +217,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   const double batch = params.batch_spacing * res.h;
   int refine_rounds = 0, repair_rounds = 0;
   RestrictedDelaunay rdt;
+  TriangleBvh border_tree;  // of rdt.tris, as the trackers last saw them
   detail::SampleToBorder to_border(samples);
   detail::BorderToSurface to_surface;
   detail::CentreLabels labels;
@@ -251,12 +257,15 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     // A non-manifold spot is repaired before anything else: the surface must be valid.
     const std::vector<detail::ManifoldDefect> defects = detail::find_manifold_defects(rdt.tris, seeds.size());
     if (res.rounds == 1 || defects.empty()) {
-      to_border.update(rdt.tris, TriangleBvh(seeds, rdt.tris), res.epsilon);
+      border_tree = TriangleBvh(seeds, rdt.tris);
+      to_border.update(rdt.tris, border_tree, res.epsilon);
       to_surface.update(seeds, rdt.tris, solid.tree(), res.epsilon);
     }
     if (res.rounds == 1) {
       res.initial_triangles = rdt.tris.size();
-      res.before = relative(border_to_surface(seeds, rdt.tris, solid, res.epsilon), to_border.max(), res.bbox_diagonal);
+      // The first update measured every sample both ways: exact.
+      res.before = relative(std::max(to_surface.max(), corners_to_surface(seeds, rdt.tris, solid)), to_border.max(),
+                            res.bbox_diagonal);
     }
     if (!defects.empty()) {
       if (repair_rounds == params.max_repair_rounds)
@@ -318,6 +327,11 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
 
   // Final border over point ids, checked: never hand back a surface TetGen would refuse.
   res.degenerate_flips = flip_degenerate_triangles(seeds, rdt.tris);
+  if (res.degenerate_flips > 0) {  // the trackers follow the flipped triangles (only those are new)
+    border_tree = TriangleBvh(seeds, rdt.tris);
+    to_border.update(rdt.tris, border_tree, res.epsilon);
+    to_surface.update(seeds, rdt.tris, solid.tree(), res.epsilon);
+  }
   res.border.tris.resize(rdt.tris.size());
   std::vector<std::uint8_t> used(seeds.size(), 0);
   for (std::size_t t = 0; t < rdt.tris.size(); ++t)
@@ -327,9 +341,10 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     }
   res.unused_seeds = static_cast<std::size_t>(std::count(used.begin(), used.end(), 0));
   res.triangles = res.border.tris.size();
-  // Exact distances of the final border (the loop kept upper bounds below epsilon).
-  res.after = relative(border_to_surface(seeds, rdt.tris, solid, res.epsilon),
-                       max_of(distances(samples, TriangleBvh(seeds, rdt.tris))), res.bbox_diagonal);
+  // Exact distances of the final border: BorderToSurface's are exact, and of SampleToBorder's
+  // upper bounds only those that could exceed the exact ones are measured again.
+  res.after = relative(std::max(to_surface.max(), corners_to_surface(seeds, rdt.tris, solid)),
+                       to_border.exact_max(rdt.tris, border_tree), res.bbox_diagonal);
   res.converged = converged && res.after.dist1 <= res.epsilon && res.after.dist2 <= res.epsilon;
   const SurfaceCheck check = check_surface(res.border);
   if (!check.is_closed_solid_boundary())
