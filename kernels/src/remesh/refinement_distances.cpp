@@ -89,29 +89,35 @@ double SampleToBorder::max() const {
 void BorderToSurface::update(const std::vector<Vec3>& seeds, const std::vector<Tri>& tris, const TriangleBvh& surface,
                              double epsilon) {
   std::vector<TriKey> keys(tris.size());
+  oneapi::tbb::parallel_for(Range(0, tris.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) keys[t] = TriKey::of(tris[t]);
+  });
   std::vector<Tri> fresh;
   std::vector<std::size_t> fresh_of;  // index in tris
-  for (std::size_t t = 0; t < tris.size(); ++t) {
-    keys[t] = TriKey::of(tris[t]);
+  for (std::size_t t = 0; t < tris.size(); ++t)
     if (!entries_.count(keys[t])) {
       fresh.push_back(tris[t]);
       fresh_of.push_back(t);
     }
-  }
+  // A fresh triangle's samples are contiguous (sample_triangle_interiors fills them triangle by
+  // triangle): its entry is one pass over its own range, in parallel over triangles.
   const OwnedSamples s = sample_triangle_interiors(seeds, fresh, epsilon);
-  std::vector<ClosestPoint> cp(s.points.size());
-  oneapi::tbb::parallel_for(Range(0, s.points.size(), kGrainQuery), [&](const Range& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) cp[i] = surface.closest_point(s.points[i]);
+  std::vector<std::size_t> first(fresh.size() + 1, s.tri.size());
+  for (std::size_t i = s.tri.size(); i-- > 0;) first[s.tri[i]] = i;
+  for (std::size_t f = fresh.size(); f-- > 0;) first[f] = std::min(first[f], first[f + 1]);
+  std::vector<Entry> made(fresh.size());
+  oneapi::tbb::parallel_for(Range(0, fresh.size(), 16), [&](const Range& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f)
+      for (std::size_t i = first[f]; i != first[f + 1]; ++i) {
+        const ClosestPoint cp = surface.closest_point(s.points[i]);
+        const double d = std::sqrt(cp.sq_dist);
+        made[f].max = std::max(made[f].max, d);
+        if (d > epsilon) made[f].far.push_back({d, cp.point});
+      }
   });
   std::unordered_map<TriKey, Entry, TriKeyHash> next;
   next.reserve(tris.size());
-  for (std::size_t f = 0; f < fresh.size(); ++f) next[keys[fresh_of[f]]];  // fresh triangles, even sample-less
-  for (std::size_t i = 0; i < s.points.size(); ++i) {
-    Entry& e = next[keys[fresh_of[s.tri[i]]]];
-    const double d = std::sqrt(cp[i].sq_dist);
-    e.max = std::max(e.max, d);
-    if (d > epsilon) e.far.push_back({d, cp[i].point});
-  }
+  for (std::size_t f = 0; f < fresh.size(); ++f) next.emplace(keys[fresh_of[f]], std::move(made[f]));
   for (std::size_t t = 0; t < tris.size(); ++t)
     if (auto it = entries_.find(keys[t]); it != entries_.end()) next.emplace(keys[t], std::move(it->second));
   entries_ = std::move(next);

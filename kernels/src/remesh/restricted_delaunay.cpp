@@ -1,6 +1,7 @@
 #include "restricted_delaunay.h"
 
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <numeric>
@@ -59,6 +60,7 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
   const std::size_t nt = del.tets.size();
   r.centres.resize(nt);
   r.inside.resize(nt);
+  std::vector<std::uint8_t> classified(nt, 0);  // not in `labels`: classified by this round
   oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, nt, kGrainQuery),
                             [&](const oneapi::tbb::blocked_range<std::size_t>& range) {
                               for (std::size_t t = range.begin(); t != range.end(); ++t) {
@@ -78,13 +80,15 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
                                   }
                                 }
                                 r.inside[t] = solid.inside(x) ? 1 : 0;
+                                classified[t] = 1;
                               }
                             });
-  if (labels) {
-    labels->labels.clear();
-    labels->labels.reserve(nt);
-    for (std::size_t t = 0; t < nt; ++t) labels->labels.emplace(CentreLabels::of(del.tets[t]), r.inside[t]);
-  }
+  // Only the new tets are added: a tet gone this round keeps its label for when it comes back
+  // (its circumcentre does not change), and rebuilding the whole map cost more than the round's
+  // lookups.
+  if (labels)
+    for (std::size_t t = 0; t < nt; ++t)
+      if (classified[t]) labels->labels.emplace(CentreLabels::of(del.tets[t]), r.inside[t]);
   const TetAdjacency adj = build_tet_adjacency(del);
   if (adj.num_nonmanifold_facets)
     throw InternalError("TetGen's Delaunay tetrahedralization has non-manifold facets", std::source_location::current());
@@ -119,7 +123,9 @@ std::vector<ManifoldDefect> find_manifold_defects(const std::vector<Tri>& tris, 
       const index_t a = tris[t][k], b = tris[t][(k + 1) % 3];
       uses.push_back({std::min(a, b), std::max(a, b), static_cast<index_t>(t)});
     }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+  // Both sorts are on unique keys (the triangle is part of each): the parallel sort's order is
+  // the only one.
+  oneapi::tbb::parallel_sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
     return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.tri < y.tri;
   });
   for (std::size_t i = 0; i < uses.size();) {
@@ -141,7 +147,7 @@ std::vector<ManifoldDefect> find_manifold_defects(const std::vector<Tri>& tris, 
       HEXFLOW_ASSERT(v < num_vertices);
       star.emplace_back(v, static_cast<index_t>(t));
     }
-  std::sort(star.begin(), star.end());
+  oneapi::tbb::parallel_sort(star.begin(), star.end());
   std::vector<index_t> parent;
   std::vector<std::pair<index_t, std::size_t>> spoke;  // (other vertex, local tri) around v
   for (std::size_t i = 0; i < star.size();) {

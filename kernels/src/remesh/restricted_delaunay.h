@@ -37,7 +37,7 @@ struct RestrictedDelaunay {
   std::vector<index_t> tri_outer;    ///< outside tet across it, kInvalid for a hull facet
 };
 
-/// Inside/outside labels of Voronoi vertices from the previous round, by Delaunay tet. Seeds
+/// Inside/outside labels of Voronoi vertices from the previous rounds, by Delaunay tet. Seeds
 /// are only appended and each keeps its jitter, so a tet found again has the same
 /// circumcentre and the same label: only the tets a round created are classified again.
 class CentreLabels {
@@ -53,7 +53,7 @@ class CentreLabels {
   std::unordered_map<Key, std::uint8_t, KeyHash> labels;
 };
 
-/// `labels` (optional) is read for known tets and replaced by this round's.
+/// `labels` (optional) is read for known tets and gets the labels of the tets new in this round.
 RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& seeds, const SolidClassifier& solid, double jitter,
                                        CentreLabels* labels = nullptr);
 
