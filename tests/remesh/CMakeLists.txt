@@ -4,9 +4,11 @@ hexflow_add_test(test_remesh
   test_remesh_boundary.cpp
   test_constrained_delaunay.cpp
   test_refinement_distances.cpp
+  test_solid_classifier.cpp
 )
 target_link_libraries(test_remesh PRIVATE hexflow::kernels hexflow::datasets)
-# The refinement trackers are the kernel's detail: their test reads the private header.
+# The refinement trackers and the solid classifier are the kernel's detail: their tests read
+# the private headers.
 target_include_directories(test_remesh PRIVATE ${PROJECT_SOURCE_DIR}/kernels/src)
 
 # The pipeline up to T' on whole models. The catalog models run in the Release and the

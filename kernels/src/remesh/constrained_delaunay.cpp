@@ -48,6 +48,11 @@ TPrimeResult constrained_delaunay(std::span<const Vec3> points, std::span<const 
                             [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
                               for (std::size_t i = r.begin(); i != r.end(); ++i) {
                                 if (fate[i] == kOnBorder) continue;
+                                bool in = false;
+                                if (solid.far_side(points[i], min_dist, in)) {  // no query needed
+                                  fate[i] = in ? kInterior : kOutside;
+                                  continue;
+                                }
                                 const auto q = solid.query(points[i]);
                                 // A point exactly on the border counts as too close, not as outside.
                                 fate[i] = q.distance == 0 ? kTooClose

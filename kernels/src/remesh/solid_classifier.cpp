@@ -1,5 +1,7 @@
 #include "solid_classifier.h"
 
+#include <oneapi/tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -51,11 +53,64 @@ SolidClassifier::SolidClassifier(const TriSurface& surface)
     for (std::size_t k = i; k < j; ++k) edge_normal_[halves[k].slot] = sum;
     i = j;
   }
+  build_cells(surface.tris.size());
+}
+
+void SolidClassifier::build_cells(std::size_t num_tris) {
+  const BoundingBox& b = tree_.bounds();
+  if (b.empty() || !(b.diagonal() > 0)) return;
+  // About one cell per two triangles (4 k to 256 k cells): the grid costs a small fraction of
+  // the tree, and its cells stay near the surface's own scale.
+  const double target = std::clamp(0.5 * static_cast<double>(num_tris), 4096.0, 262144.0);
+  const Vec3 ext = b.extent().cwiseMax(1e-9 * b.diagonal());
+  cell_size_ = std::cbrt(ext.prod() / target);
+  // A flat box would get a cell far thinner than its other sides: no cell count may exceed the
+  // target's cube root by much along one axis.
+  cell_size_ = std::max(cell_size_, ext.maxCoeff() / (4 * std::cbrt(target)));
+  std::size_t total = 1;
+  for (int d = 0; d < 3; ++d) {
+    cell_dims_[d] = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(ext[d] / cell_size_)));
+    total *= cell_dims_[d];
+  }
+  cell_origin_ = b.min;
+  cells_.assign(total, Cell{});
+  const double half_diagonal = 0.5 * std::sqrt(3.0) * cell_size_;
+  const double margin = 1e-9 * b.diagonal();  // rounding of the centre and of the distance
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, total, 64),
+                            [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t c = r.begin(); c != r.end(); ++c) {
+                                const std::size_t i = c % cell_dims_[0], j = c / cell_dims_[0] % cell_dims_[1],
+                                                  k = c / (cell_dims_[0] * cell_dims_[1]);
+                                const Vec3 centre = cell_origin_ + cell_size_ * Vec3(double(i) + 0.5, double(j) + 0.5,
+                                                                                     double(k) + 0.5);
+                                const Query q = query(centre);
+                                const double clearance = q.distance - half_diagonal - margin;
+                                if (clearance > 0) cells_[c] = {clearance, q.inside};
+                              }
+                            });
+}
+
+const SolidClassifier::Cell* SolidClassifier::cell_of(const Vec3& p) const {
+  if (cells_.empty()) return nullptr;
+  const BoundingBox& b = tree_.bounds();
+  if (!b.contains(p)) return nullptr;
+  std::size_t idx[3];
+  for (int d = 0; d < 3; ++d)
+    idx[d] = std::min(cell_dims_[d] - 1, static_cast<std::size_t>(std::max(0.0, (p[d] - cell_origin_[d]) / cell_size_)));
+  return &cells_[idx[0] + cell_dims_[0] * (idx[1] + cell_dims_[1] * idx[2])];
+}
+
+bool SolidClassifier::far_side(const Vec3& p, double min_distance, bool& is_inside) const {
+  const Cell* c = cell_of(p);
+  if (!c || !(c->clearance > 0) || !(c->clearance >= min_distance)) return false;
+  is_inside = c->inside;
+  return true;
 }
 
 bool SolidClassifier::inside(const Vec3& p) const {
   const BoundingBox& b = tree_.bounds();
   if ((p.array() < b.min.array()).any() || (p.array() > b.max.array()).any() || !p.allFinite()) return false;
+  if (const Cell* c = cell_of(p); c && c->clearance > 0) return c->inside;
   return query(p).inside;
 }
 
