@@ -12,6 +12,7 @@ add_library(hexflow_cli STATIC
   hexflow/reports.cpp
   hexflow/cmd_recombine.cpp
   hexflow/cmd_check.cpp
+  hexflow/huge_pages.cpp
 )
 target_include_directories(hexflow_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexflow_cli PUBLIC hexflow::graph hexflow::datasets hexflow::engine CLI11::CLI11 fmt::fmt

@@ -193,6 +193,10 @@ nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::jso
   for (int s = 0; s < graph::kNumStages; ++s)
     t[graph::stage_name(static_cast<graph::Stage>(s))] = r.seconds[static_cast<std::size_t>(s)];
   j["stage_timings_s"] = t;
+  // Inside the refinement and T' stages (issue 6's profile).
+  j["substage_timings_s"] = {{"restricted_delaunay", r.remesh.restricted_delaunay_seconds},
+                             {"hausdorff_distances", r.remesh.distance_seconds},
+                             {"tetgen_t_prime", r.tprime.tetgen_seconds}};
   j["peak_memory_bytes"] = r.peak_memory_bytes;
   j["threads"] = oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism);
   j["options"] = options;

@@ -6,9 +6,9 @@ hexflow_add_test(test_apps
 )
 target_link_libraries(test_apps PRIVATE hexflow_cli nlohmann_json::nlohmann_json)
 
-# Spawns the real binary (signals are per process).
-hexflow_add_test(test_interrupt test_interrupt.cpp)
-target_link_libraries(test_interrupt PRIVATE hexflow::engine hexflow::datasets)
+# Spawn the real binary (signals and the environment are per process).
+hexflow_add_test(test_interrupt test_interrupt.cpp test_huge_pages.cpp)
+target_link_libraries(test_interrupt PRIVATE hexflow::engine hexflow::datasets hexflow_cli)
 target_compile_definitions(test_interrupt PRIVATE HEXFLOW_BIN="$<TARGET_FILE:hexflow>")
 add_dependencies(test_interrupt hexflow)
 

@@ -105,6 +105,13 @@ TEST_F(MeshCli, BoxBecomesItsHexLattice) {
   for (const char* k : {"tet_input", "frame_field", "curl_correction", "pgp", "pointset", "refine", "tet2hex", "total"})
     EXPECT_GE(j["timings_s"][k].get<double>(), 0.0) << k;
   EXPECT_GE(j["timings_s"]["total"].get<double>(), j["timings_s"]["tet2hex"].get<double>());
+  // The parts of the refinement and T' stages fit inside them.
+  const auto& sub = j["substage_timings_s"];
+  const auto& stage = j["stage_timings_s"];
+  for (const char* k : {"restricted_delaunay", "hausdorff_distances", "tetgen_t_prime"}) EXPECT_GT(sub[k].get<double>(), 0.0) << k;
+  EXPECT_LE(sub["restricted_delaunay"].get<double>() + sub["hausdorff_distances"].get<double>(),
+            stage["refinement"].get<double>());
+  EXPECT_LE(sub["tetgen_t_prime"].get<double>(), stage["tprime"].get<double>());
   EXPECT_GT(j["peak_memory_bytes"].get<std::size_t>(), std::size_t{1} << 20);
   EXPECT_GE(j["threads"].get<int>(), 1);
   EXPECT_DOUBLE_EQ(j["options"]["gamma"].get<double>(), 0.35);
@@ -158,7 +165,8 @@ TEST_F(MeshCli, SameBytesAtOneAndTwoThreads) {
   auto j1 = nlohmann::json::parse(test::read_file(path("c1.json")));
   auto j2 = nlohmann::json::parse(test::read_file(path("c2.json")));
   for (auto* j : {&j1, &j2}) {
-    for (const char* k : {"timings_s", "stage_timings_s", "threads", "peak_memory_bytes"}) j->erase(k);
+    for (const char* k : {"timings_s", "stage_timings_s", "substage_timings_s", "threads", "peak_memory_bytes"})
+      j->erase(k);
     (*j)["options"].erase("output");
   }
   EXPECT_EQ(j1, j2);

@@ -2,6 +2,7 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "../tetgen/tetgen_adapter.h"
@@ -81,7 +82,9 @@ TPrimeResult constrained_delaunay(std::span<const Vec3> points, std::span<const 
   // p: PLC; Y: no Steiner points on the border; M: no merging of coplanar facets or close
   // vertices; O0: no mesh optimization (flips/smoothing); J: keep input numbering; Q: quiet.
   res.switches = "pYMO0JQ";
+  const auto start = std::chrono::steady_clock::now();
   detail::TetgenRun run = detail::run_tetgen_plc(kept, tris, res.switches, shells.cavity_points);
+  res.tetgen_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (run.points_out.size() < kept.size())
     throw InternalError("TetGen returned fewer points than it was given", std::source_location::current());
   for (std::size_t i = 0; i < kept.size(); ++i)

@@ -7,6 +7,7 @@
 #include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <chrono>
 #include <optional>
 #include <cmath>
 #include <numeric>
@@ -66,6 +67,18 @@ double corners_to_surface(const std::vector<Vec3>& seeds, const std::vector<Tri>
   for (std::size_t v = 0; v < seeds.size(); ++v)
     if (used[v]) corners.push_back(seeds[v]);
   return max_of(distances(corners, solid.tree()));
+}
+
+// Adds the wall time of f() to `seconds`.
+template <class F>
+decltype(auto) timed(double& seconds, F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  struct Add {
+    double& s;
+    std::chrono::steady_clock::time_point t0;
+    ~Add() { s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+  } add{seconds, start};
+  return f();
 }
 
 HausdorffDistances relative(double d1, double d2, double diagonal) {
@@ -251,21 +264,25 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     return n;
   };
   for (;;) {
-    rdt = detail::restricted_delaunay(seeds, solid, kJitter * res.h, &labels);
+    rdt = timed(res.restricted_delaunay_seconds,
+                [&] { return detail::restricted_delaunay(seeds, solid, kJitter * res.h, &labels); });
     ++res.rounds;
     progress_tick();
     // A non-manifold spot is repaired before anything else: the surface must be valid.
     const std::vector<detail::ManifoldDefect> defects = detail::find_manifold_defects(rdt.tris, seeds.size());
-    if (res.rounds == 1 || defects.empty()) {
-      border_tree = TriangleBvh(seeds, rdt.tris);
-      to_border.update(rdt.tris, border_tree, res.epsilon);
-      to_surface.update(seeds, rdt.tris, solid.tree(), res.epsilon);
-    }
+    if (res.rounds == 1 || defects.empty())
+      timed(res.distance_seconds, [&] {
+        border_tree = TriangleBvh(seeds, rdt.tris);
+        to_border.update(rdt.tris, border_tree, res.epsilon);
+        to_surface.update(seeds, rdt.tris, solid.tree(), res.epsilon);
+      });
     if (res.rounds == 1) {
       res.initial_triangles = rdt.tris.size();
       // The first update measured every sample both ways: exact.
-      res.before = relative(std::max(to_surface.max(), corners_to_surface(seeds, rdt.tris, solid)), to_border.max(),
-                            res.bbox_diagonal);
+      res.before = timed(res.distance_seconds, [&] {
+        return relative(std::max(to_surface.max(), corners_to_surface(seeds, rdt.tris, solid)), to_border.max(),
+                        res.bbox_diagonal);
+      });
     }
     if (!defects.empty()) {
       if (repair_rounds == params.max_repair_rounds)
@@ -327,11 +344,12 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
 
   // Final border over point ids, checked: never hand back a surface TetGen would refuse.
   res.degenerate_flips = flip_degenerate_triangles(seeds, rdt.tris);
-  if (res.degenerate_flips > 0) {  // the trackers follow the flipped triangles (only those are new)
-    border_tree = TriangleBvh(seeds, rdt.tris);
-    to_border.update(rdt.tris, border_tree, res.epsilon);
-    to_surface.update(seeds, rdt.tris, solid.tree(), res.epsilon);
-  }
+  if (res.degenerate_flips > 0)  // the trackers follow the flipped triangles (only those are new)
+    timed(res.distance_seconds, [&] {
+      border_tree = TriangleBvh(seeds, rdt.tris);
+      to_border.update(rdt.tris, border_tree, res.epsilon);
+      to_surface.update(seeds, rdt.tris, solid.tree(), res.epsilon);
+    });
   res.border.tris.resize(rdt.tris.size());
   std::vector<std::uint8_t> used(seeds.size(), 0);
   for (std::size_t t = 0; t < rdt.tris.size(); ++t)
@@ -343,8 +361,10 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   res.triangles = res.border.tris.size();
   // Exact distances of the final border: BorderToSurface's are exact, and of SampleToBorder's
   // upper bounds only those that could exceed the exact ones are measured again.
-  res.after = relative(std::max(to_surface.max(), corners_to_surface(seeds, rdt.tris, solid)),
-                       to_border.exact_max(rdt.tris, border_tree), res.bbox_diagonal);
+  res.after = timed(res.distance_seconds, [&] {
+    return relative(std::max(to_surface.max(), corners_to_surface(seeds, rdt.tris, solid)),
+                    to_border.exact_max(rdt.tris, border_tree), res.bbox_diagonal);
+  });
   res.converged = converged && res.after.dist1 <= res.epsilon && res.after.dist2 <= res.epsilon;
   const SurfaceCheck check = check_surface(res.border);
   if (!check.is_closed_solid_boundary())

@@ -31,6 +31,7 @@ struct TPrimeResult {
   std::size_t unused_points = 0;      ///< kept points in no tet (TetGen skips exact duplicates)
   std::size_t flat_tets = 0;          ///< exactly flat tets (orient3d == 0)
   std::string switches;               ///< the TetGen switches used
+  double tetgen_seconds = 0;          ///< wall time of the TetGen run alone (profile, not result)
 };
 
 /// Tetrahedralizes the solid bounded by `border` (triangles over `points`; closed, manifold,

@@ -87,6 +87,10 @@ struct RemeshResult {
   std::size_t unused_seeds = 0;       ///< seeds that are no border vertex (restricted cell empty)
   std::size_t samples = 0;            ///< size of the fixed sample set of dT
   std::size_t rounds = 0;             ///< restricted Delaunay triangulations built
+  /// Wall time of the restricted Delaunay triangulations (all rounds) and of the Hausdorff
+  /// distances (samples both ways, all rounds), for the stage's profile; not part of the result.
+  double restricted_delaunay_seconds = 0;
+  double distance_seconds = 0;
   std::size_t initial_triangles = 0;  ///< of the first restricted Delaunay triangulation
   std::size_t triangles = 0;          ///< of the returned border
 };
