@@ -11,8 +11,10 @@ namespace hexflow::apps {
 /// glibc backs malloc with huge pages only when asked before it starts
 /// (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, glibc 2.35+; older versions ignore it). Where the
 /// kernel gives huge pages on request only (THP "madvise", Debian's default), this re-executes
-/// the program once with the tunable added. It does nothing where the tunable is already set,
-/// where THP is "always" or "never", where HEXFLOW_HUGE_PAGES=0, or if the re-exec fails.
+/// the program once with the tunable added (HEXFLOW_HUGE_PAGES_EXEC=1 marks the second run, which
+/// never execs again). It does nothing where the tunable is already set, where THP is "always" or
+/// "never", where HEXFLOW_HUGE_PAGES=0, in a secure-execution (setuid/capability) process, under
+/// valgrind, or if the re-exec fails. Processes the run would start inherit the tunable.
 void reexec_with_huge_pages(char** argv);
 
 /// The GLIBC_TUNABLES value to re-execute with, or nothing: `current` is GLIBC_TUNABLES (null if

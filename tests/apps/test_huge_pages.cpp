@@ -7,7 +7,9 @@
 #include <chrono>
 #include <fstream>
 #include <iterator>
+#include <string_view>
 #include <thread>
+#include <vector>
 
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/datasets/model_tets.h"
@@ -41,39 +43,76 @@ std::string environment_of(pid_t pid) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-// The running binary's own environment carries the tunable (the exec kept its pid) and the
-// run goes on normally: here it is interrupted, exit 130 as for any run.
-TEST(HugePages, TheBinaryRunsReexecutedWithTheTunable) {
-  std::string mode;
-  std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
-  if (mode.find("[madvise]") == std::string::npos) GTEST_SKIP() << "THP mode here: '" << mode << "'";
-  test::TempDir dir;
+// `hexflow mesh` of a 60 k-tet model (~6 s at 1 thread) with this environment minus the
+// variables the re-exec reads, plus `extra`; prepared before the fork, which then only execs.
+pid_t spawn_mesh(const test::TempDir& dir, const std::vector<std::string>& extra) {
   datasets::ModelTetsParams p;
   p.target_tets = 60000;
   io::write_volume(dir / "in.mesh", to_hexdom(datasets::make_model_tets("engine_block", p).mesh), {});
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string_view v(*e);
+    if (!v.starts_with("GLIBC_TUNABLES=") && !v.starts_with("HEXFLOW_HUGE_PAGES")) env.emplace_back(v);
+  }
+  env.insert(env.end(), extra.begin(), extra.end());
+  std::vector<char*> envp;
+  for (std::string& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  const std::string in = (dir / "in.mesh").string(), out = (dir / "out.mesh").string();
   const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
-    ::unsetenv("GLIBC_TUNABLES");
-    ::unsetenv("HEXFLOW_HUGE_PAGES");
-    const std::string in = (dir / "in.mesh").string(), out = (dir / "out.mesh").string();
-    ::execl(HEXFLOW_BIN, "hexflow", "mesh", in.c_str(), "-o", out.c_str(), "--threads", "1", "--quiet",
-            static_cast<char*>(nullptr));
+    ::execle(HEXFLOW_BIN, "hexflow", "mesh", in.c_str(), "-o", out.c_str(), "--threads", "1", "--quiet",
+             static_cast<char*>(nullptr), envp.data());
     ::_exit(127);
   }
-  bool seen = false;
-  for (int i = 0; i < 500 && !seen; ++i) {
-    seen = environment_of(pid).find(std::string("GLIBC_TUNABLES=glibc.malloc.hugetlb=1") + '\0') != std::string::npos;
-    if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  // Well into the run (its handlers installed, ~6 s in all at 1 thread) before the interrupt.
+  return pid;
+}
+
+// Interrupted well into the run (its handlers installed): exit 130 as for any run.
+void interrupt_and_reap(pid_t pid) {
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ::kill(pid, SIGINT);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  EXPECT_TRUE(seen);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 130);
+}
+
+bool thp_on_request() {
+  std::string mode;
+  std::getline(std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled"), mode);
+  return mode.find("[madvise]") != std::string::npos;
+}
+
+// The running binary's own environment carries the tunable and the marker (the exec kept its
+// pid), and the run goes on normally.
+TEST(HugePages, TheBinaryRunsReexecutedWithTheTunable) {
+  if (!thp_on_request()) GTEST_SKIP() << "THP is not in madvise mode here";
+  test::TempDir dir;
+  const pid_t pid = spawn_mesh(dir, {});
+  ASSERT_GT(pid, 0);
+  bool seen = false;
+  for (int i = 0; i < 500 && !seen; ++i) {
+    const std::string env = environment_of(pid);
+    seen = env.find(std::string("GLIBC_TUNABLES=glibc.malloc.hugetlb=1") + '\0') != std::string::npos &&
+           env.find(std::string("HEXFLOW_HUGE_PAGES_EXEC=1") + '\0') != std::string::npos;
+    if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(seen);
+  interrupt_and_reap(pid);
+}
+
+// The marker of a second run (or the opt-out) stops any exec: the environment stays as given.
+TEST(HugePages, NoExecAfterTheMarkerOrTheOptOut) {
+  if (!thp_on_request()) GTEST_SKIP() << "THP is not in madvise mode here";
+  for (const char* var : {"HEXFLOW_HUGE_PAGES_EXEC=1", "HEXFLOW_HUGE_PAGES=0"}) {
+    test::TempDir dir;
+    const pid_t pid = spawn_mesh(dir, {var});
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // exec'd long since
+    EXPECT_EQ(environment_of(pid).find("GLIBC_TUNABLES="), std::string::npos) << var;
+    interrupt_and_reap(pid);
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "grid_generator.h"
+#include "hexflow/datasets/model_tets.h"
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/check/mesh_check.h"
@@ -135,6 +136,34 @@ TEST(RecombineGrid, FaceSliversAreMerged) {
   for (std::size_t k = 1; k < r.stats.hex_slivers.size(); ++k) with_slivers += r.stats.hex_slivers[k];
   EXPECT_GT(with_slivers, 0u);
   EXPECT_NEAR(r.stats.hvol, 1.0, 1e-12);
+}
+
+// A primitive's matches all start from its canonical root, whose list is deduplicated: no tet
+// set may come out twice, on unstructured TetGen meshes (many overlapping hexes, prisms and
+// pyramids) as on a grid with face slivers.
+TEST(RecombineMatching, NoPrimitiveComesOutTwice) {
+  test::RandomGridOptions o;
+  o.n = 5;
+  o.sliver_probability = 0.5;
+  o.perturbation = 0.05;
+  o.seed = 11;
+  datasets::ModelTetsParams p;
+  p.target_tets = 20000;
+  const std::vector<TetMesh> meshes = {datasets::make_model_tets("cylinder", p).mesh,
+                                       datasets::make_model_tets("lblock", p).mesh, test::make_random_decomposition_grid(o)};
+  for (const TetMesh& mesh : meshes) {
+    const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), kernels::RecombineParams{});
+    std::set<std::pair<CellType, std::array<index_t, 7>>> seen;
+    std::array<std::size_t, 4> per_type{};
+    for (const Candidate& c : cands) {
+      seen.insert({c.type, c.tets});
+      ++per_type[static_cast<std::size_t>(c.type)];
+    }
+    EXPECT_EQ(seen.size(), cands.size()) << mesh.tets.size() << " tets";
+    for (CellType t : {CellType::Hex, CellType::Prism, CellType::Pyramid})
+      EXPECT_GT(per_type[static_cast<std::size_t>(t)], 10u) << mesh.tets.size() << " tets";
+    EXPECT_TRUE(std::is_sorted(cands.begin(), cands.end(), kernels::precedes));
+  }
 }
 
 TEST(RecombineGrid, PrismsAndPyramidsWithoutHexes) {

@@ -497,10 +497,11 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
     all.insert(all.end(), v.begin(), v.end());
     std::vector<Candidate>().swap(v);
   }
-  // Each primitive is found from its root tet only, but a root may play that part in several
-  // ways: the total key (type, tets, error, corners) keeps the same copy whatever the schedule.
-  oneapi::tbb::parallel_sort(all.begin(), all.end(), dedup_less);
-  all.erase(std::unique(all.begin(), all.end(), same_primitive), all.end());
+  // No copy of a primitive is left: all its matches start from its canonical root (the smallest
+  // tet in a root role, the same tets for every labelling, as these differ by the template's
+  // automorphisms), and that root's own list was deduplicated above (tested: every template in
+  // every symmetry gives one candidate, and TetGen meshes give no repeated tet set). So one sort
+  // by the total order precedes() is all that is left.
   oneapi::tbb::parallel_sort(all.begin(), all.end(), precedes);
   return all;
 }

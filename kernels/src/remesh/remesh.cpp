@@ -264,6 +264,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     return n;
   };
   for (;;) {
+    border_tree = TriangleBvh();  // the last round's: not held through this round's Delaunay
     rdt = timed(res.restricted_delaunay_seconds,
                 [&] { return detail::restricted_delaunay(seeds, solid, kJitter * res.h, &labels); });
     ++res.rounds;

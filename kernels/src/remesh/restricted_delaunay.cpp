@@ -83,9 +83,9 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
                                 classified[t] = 1;
                               }
                             });
-  // Only the new tets are added: a tet gone this round keeps its label for when it comes back
-  // (its circumcentre does not change), and rebuilding the whole map cost more than the round's
-  // lookups.
+  // Only the new tets are added. A tet a new seed destroyed never comes back (the seed stays in
+  // its circumsphere), so the map keeps one dead entry per such tet: a few MB at 1 M tets,
+  // against a serial rebuild of the whole map every round (0.07 s at 1 M, more than the lookups).
   if (labels)
     for (std::size_t t = 0; t < nt; ++t)
       if (classified[t]) labels->labels.emplace(CentreLabels::of(del.tets[t]), r.inside[t]);

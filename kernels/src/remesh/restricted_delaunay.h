@@ -39,7 +39,7 @@ struct RestrictedDelaunay {
 
 /// Inside/outside labels of Voronoi vertices from the previous rounds, by Delaunay tet. Seeds
 /// are only appended and each keeps its jitter, so a tet found again has the same
-/// circumcentre and the same label: only the tets a round created are classified again.
+/// circumcentre and the same label: only the tets a round created are classified.
 class CentreLabels {
  public:
   struct Key {

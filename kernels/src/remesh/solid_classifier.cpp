@@ -75,7 +75,9 @@ void SolidClassifier::build_cells(std::size_t num_tris) {
   cell_origin_ = b.min;
   cells_.assign(total, Cell{});
   const double half_diagonal = 0.5 * std::sqrt(3.0) * cell_size_;
-  const double margin = 1e-9 * b.diagonal();  // rounding of the centre and of the distance
+  // Rounding of the centre, of a point's cell index and of the distance: a few ulps of the
+  // coordinates, which far from the origin exceed any fraction of a small part's diagonal.
+  const double margin = 1e-9 * (b.diagonal() + b.min.cwiseAbs().cwiseMax(b.max.cwiseAbs()).maxCoeff());
   oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, total, 64),
                             [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
                               for (std::size_t c = r.begin(); c != r.end(); ++c) {
