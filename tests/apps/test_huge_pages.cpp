@@ -43,12 +43,22 @@ std::string environment_of(pid_t pid) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-// `hexflow mesh` of a 60 k-tet model (~6 s at 1 thread) with this environment minus the
-// variables the re-exec reads, plus `extra`; prepared before the fork, which then only execs.
+// A 60 k-tet model (~6 s of `hexflow mesh` at 1 thread), written once for all tests.
+const test::TempDir& input_dir() {
+  static const test::TempDir dir;
+  static const bool written = [] {
+    datasets::ModelTetsParams p;
+    p.target_tets = 60000;
+    io::write_volume(dir / "in.mesh", to_hexdom(datasets::make_model_tets("engine_block", p).mesh), {});
+    return true;
+  }();
+  (void)written;
+  return dir;
+}
+
+// `hexflow mesh` of it with this environment minus the variables the re-exec reads, plus
+// `extra`; prepared before the fork, which then only execs.
 pid_t spawn_mesh(const test::TempDir& dir, const std::vector<std::string>& extra) {
-  datasets::ModelTetsParams p;
-  p.target_tets = 60000;
-  io::write_volume(dir / "in.mesh", to_hexdom(datasets::make_model_tets("engine_block", p).mesh), {});
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e) {
     const std::string_view v(*e);
@@ -58,7 +68,7 @@ pid_t spawn_mesh(const test::TempDir& dir, const std::vector<std::string>& extra
   std::vector<char*> envp;
   for (std::string& e : env) envp.push_back(e.data());
   envp.push_back(nullptr);
-  const std::string in = (dir / "in.mesh").string(), out = (dir / "out.mesh").string();
+  const std::string in = (input_dir() / "in.mesh").string(), out = (dir / "out.mesh").string();
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::execle(HEXFLOW_BIN, "hexflow", "mesh", in.c_str(), "-o", out.c_str(), "--threads", "1", "--quiet",
@@ -111,7 +121,9 @@ TEST(HugePages, NoExecAfterTheMarkerOrTheOptOut) {
     ASSERT_GT(pid, 0);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // exec'd long since
     EXPECT_EQ(environment_of(pid).find("GLIBC_TUNABLES="), std::string::npos) << var;
-    interrupt_and_reap(pid);
+    ::kill(pid, SIGKILL);  // the clean exit is the test above's
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   }
 }
 

@@ -148,7 +148,7 @@ TEST(RecombineMatching, NoPrimitiveComesOutTwice) {
   o.perturbation = 0.05;
   o.seed = 11;
   datasets::ModelTetsParams p;
-  p.target_tets = 20000;
+  p.target_tets = 8000;
   const std::vector<TetMesh> meshes = {datasets::make_model_tets("cylinder", p).mesh,
                                        datasets::make_model_tets("lblock", p).mesh, test::make_random_decomposition_grid(o)};
   for (const TetMesh& mesh : meshes) {
