@@ -20,7 +20,7 @@ namespace hexflow::apps {
 namespace {
 struct MeshArgs {
   std::string in, out, report, size_field, dump;
-  double size = 0, gamma = 0.35, epsilon = 0.2, curl_tolerance = 1e-3, volume_tolerance = 0.05;
+  double size = 0, gamma = 0.35, epsilon = 0.2, curl_tolerance = graph::PointSetOptions{}.curl_tolerance, volume_tolerance = 0.05;
   std::uint64_t max_memory = 0;
   bool no_curl = false, no_prisms = false, no_pyramids = false, quiet = false, force = false;
 };

@@ -21,7 +21,7 @@ namespace hexflow::apps {
 namespace {
 struct PointsArgs {
   std::string in, out, report, size_field;
-  double size = 0, gamma = 0.35, curl_tolerance = 1e-3;
+  double size = 0, gamma = 0.35, curl_tolerance = graph::PointSetOptions{}.curl_tolerance;
   bool no_curl = false, force = false;
 };
 

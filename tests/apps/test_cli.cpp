@@ -194,7 +194,7 @@ TEST_F(Cli, PointsOnABoxAreItsLattice) {
   EXPECT_EQ(j["points"]["count"].get<std::size_t>(), n);
   EXPECT_EQ(j["singularities"]["ff_singular_tets"].get<std::size_t>(), 0u);
   EXPECT_TRUE(j["pgp"]["converged"].get<bool>());
-  EXPECT_DOUBLE_EQ(j["curl_correction"]["tolerance"].get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(j["curl_correction"]["tolerance"].get<double>(), 5e-4);
   for (const char* stage : {"frame_field", "curl_correction", "pgp", "pointset", "total"})
     EXPECT_TRUE(j["timings_s"].contains(stage)) << stage;
   // Never overwritten without --force; the output must be .xyz.

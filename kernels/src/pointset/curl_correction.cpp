@@ -11,7 +11,7 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/engine/spatial_order.h"
-#include "hexflow/kernels/sparse/pcg.h"
+#include "hexflow/kernels/sparse/cgls.h"
 
 namespace hexflow::kernels {
 
@@ -37,9 +37,15 @@ SignedPermutation signed_permutation(CubeRotation r) {
   return t;
 }
 
-// The entries of A^T per incidence, as signed "permutations" of the row's three values, so that
-// the transpose product has no branch: 0..23 R^T (role jk), then +I (role ij), -I (role ik),
-// and e_d y[0] for a boundary row constraining axis d.
+// The solver works on W^1/2 A with W = 1/3 on closure rows (three unit entries) and 1 on
+// boundary rows (one): every row of unit norm. That changes neither the solutions of A c = b
+// nor the minimum-norm one, only the norm CGLS minimises the residual in (the Jacobi scaling
+// the CGNE solve had).
+const double kClosureScale = 1 / std::sqrt(3.0);
+
+// The entries of (W^1/2 A)^T per incidence, as signed "permutations" of the row's three
+// values, so that the transpose product has no branch: 0..23 R^T (role jk), then +I (role ij),
+// -I (role ik), all scaled by kClosureScale, and e_d y[0] for a boundary row constraining axis d.
 constexpr std::uint8_t kPlus = CubeRotation::kCount, kMinus = kPlus + 1, kBoundary = kMinus + 1;
 
 const std::array<SignedPermutation, kBoundary + 3>& transpose_ops() {
@@ -48,6 +54,8 @@ const std::array<SignedPermutation, kBoundary + 3>& transpose_ops() {
     for (int i = 0; i < CubeRotation::kCount; ++i) t[i] = signed_permutation(CubeRotation::from_index(i).inverse());
     t[kPlus] = {{0, 1, 2}, {1, 1, 1}};
     t[kMinus] = {{0, 1, 2}, {-1, -1, -1}};
+    for (int i = 0; i <= kMinus; ++i)
+      for (double& v : t[i].sign) v *= kClosureScale;
     for (int d = 0; d < 3; ++d) {
       t[kBoundary + d] = {{0, 0, 0}, {0, 0, 0}};
       t[kBoundary + d].sign[d] = 1;
@@ -94,13 +102,13 @@ class ConstraintMatrix {
   std::size_t column(EdgeId e) const { return col_of_edge_[e]; }
 
   // y = A x, x of 3 per column block.
-  void apply(std::span<const double> x, std::span<double> y) const { apply_dot<double>(x, y, {}); }
+  void apply(std::span<const double> x, std::span<double> y) const { apply_norm<double>(x, y, 1.0); }
 
-  // y = A x (in double, stored as T); with w (of rows() entries) given, returns w . y, summed per
-  // fixed block of rows in block order (bitwise identical at any thread count): CG's
-  // p . A A^T p without a pass more.
+  // y = A x with the closure rows scaled by closure_scale (in double, stored as T); returns
+  // y . y, summed per fixed block of rows in block order (bitwise identical at any thread
+  // count): CGLS's |A p|^2 without a pass more.
   template <class T>
-  double apply_dot(std::span<const T> x, std::span<T> y, std::span<const T> w) const {
+  double apply_norm(std::span<const T> x, std::span<T> y, double closure_scale) const {
     const auto& rot = rotations();
     const std::size_t nblk = (num_tris_ + kTriBlock - 1) / kTriBlock;
     partial_.resize(nblk + 1);
@@ -113,10 +121,11 @@ class ConstraintMatrix {
           const T* x1 = &x[3 * std::size_t{tri_cols_[k][1]}];
           const T* x2 = &x[3 * std::size_t{tri_cols_[k][2]}];
           const SignedPermutation& r = rot[tri_rot_[k]];
-          for (int d = 0; d < 3; ++d)
-            y[3 * k + d] = static_cast<T>(double{x0[d]} + r.sign[d] * double{x1[r.perm[d]]} - double{x2[d]});
-          if (!w.empty())
-            for (int d = 0; d < 3; ++d) acc += double{w[3 * k + d]} * double{y[3 * k + d]};
+          for (int d = 0; d < 3; ++d) {
+            const double v = closure_scale * (double{x0[d]} + r.sign[d] * double{x1[r.perm[d]]} - double{x2[d]});
+            y[3 * k + d] = static_cast<T>(v);
+            acc += v * v;
+          }
         }
         partial_[blk] = acc;
       }
@@ -125,7 +134,7 @@ class ConstraintMatrix {
     double acc = 0;  // the boundary rows: few, summed in one sequential pass
     for (std::size_t b = 0; b < boundary_.size(); ++b) {
       y[base + b] = x[3 * boundary_[b].edge + boundary_[b].axis];
-      if (!w.empty()) acc += double{w[base + b]} * double{y[base + b]};
+      acc += double{y[base + b]} * double{y[base + b]};
     }
     partial_[nblk] = acc;
     double sum = 0;
@@ -133,22 +142,20 @@ class ConstraintMatrix {
     return sum;
   }
 
-  // x = A^T y: a gather per column block over its incidences, in a fixed order (deterministic);
-  // summed in double, stored as T.
+  // out = (W^1/2 A)^T y for the column blocks [first, last): a gather per block over its
+  // incidences, in a fixed order (deterministic), summed in double.
   template <class T>
-  void apply_transpose(std::span<const T> y, std::span<T> x) const {
+  void apply_scaled_transpose(std::size_t first, std::size_t last, std::span<const T> y, double* out) const {
     const auto& ops = transpose_ops();
-    oneapi::tbb::parallel_for(Range(0, num_edges_, kGrainCheap), [&](const Range& rr) {
-      for (std::size_t e = rr.begin(); e != rr.end(); ++e) {
-        double acc[3] = {0, 0, 0};
-        for (std::size_t k = ptr_[e]; k != ptr_[e + 1]; ++k) {
-          const T* yt = &y[row_[k]];
-          const SignedPermutation& t = ops[op_[k]];
-          for (int d = 0; d < 3; ++d) acc[d] += t.sign[d] * double{yt[t.perm[d]]};
-        }
-        for (int d = 0; d < 3; ++d) x[3 * e + d] = static_cast<T>(acc[d]);
+    for (std::size_t e = first; e != last; ++e) {
+      double acc[3] = {0, 0, 0};
+      for (std::size_t k = ptr_[e]; k != ptr_[e + 1]; ++k) {
+        const T* yt = &y[row_[k]];
+        const SignedPermutation& t = ops[op_[k]];
+        for (int d = 0; d < 3; ++d) acc[d] += t.sign[d] * double{yt[t.perm[d]]};
       }
-    });
+      for (int d = 0; d < 3; ++d) out[3 * (e - first) + d] = acc[d];
+    }
   }
 
  private:
@@ -236,42 +243,28 @@ class ConstraintMatrix {
   mutable std::vector<double> partial_;
 };
 
-// diag(A A^T)^-1 without a stored diagonal: closure rows have three +-1 entries on distinct
-// edges (3), boundary rows a unit one (1); CG applies it twice per iteration.
-class NormalJacobi final : public Preconditioner {
- public:
-  explicit NormalJacobi(std::size_t closure_rows) : closure_rows_(closure_rows) {}
-  void apply(std::size_t first, std::size_t last, const double* r, double* z) const override {
-    const std::size_t split = std::clamp(closure_rows_, first, last);
-    for (std::size_t i = first; i < split; ++i) z[i - first] = kThird * r[i];
-    for (std::size_t i = split; i < last; ++i) z[i - first] = r[i];
-  }
-
- private:
-  static constexpr double kThird = 1.0 / 3.0;
-  std::size_t closure_rows_;
-};
-
-// y -> A A^T y on vectors of T. The two gathers are what the solve waits on; single precision
-// halves the bytes they pull (1 M-tet engine block: 30 -> 27 s, 529 -> 534 iterations, the same
-// result quality). The sums are in double either way.
+// W^1/2 A for CGLS, on vectors of T. Its two gathers are what the solve waits on; single
+// precision halves the bytes they pull. The sums are in double either way.
 template <class T>
-class NormalOperator final : public LinearOperatorOf<T> {
+class ScaledConstraints final : public LeastSquaresOperatorOf<T> {
  public:
-  explicit NormalOperator(const ConstraintMatrix& a) : a_(a), tmp_(a.cols()) {}
-  std::size_t size() const override { return a_.rows(); }
-  void apply(std::span<const T> y, std::span<T> out) const override { apply_dot(y, out); }
-  double apply_dot(std::span<const T> y, std::span<T> out) const override {
-    a_.apply_transpose<T>(y, tmp_);
-    return a_.apply_dot<T>(tmp_, out, y);
+  explicit ScaledConstraints(const ConstraintMatrix& a) : a_(a) {}
+  std::size_t rows() const override { return a_.rows(); }
+  std::size_t cols() const override { return a_.cols(); }
+  std::size_t block() const override { return 3; }
+  double apply(std::span<const T> x, std::span<T> y) const override { return a_.apply_norm<T>(x, y, kClosureScale); }
+  void apply_double(std::span<const double> x, std::span<double> y) const override {
+    a_.apply_norm<double>(x, y, kClosureScale);
+  }
+  void apply_transpose(std::size_t first, std::size_t last, std::span<const T> y, double* out) const override {
+    a_.apply_scaled_transpose<T>(first / 3, last / 3, y, out);
   }
 
  private:
   const ConstraintMatrix& a_;
-  mutable std::vector<T> tmp_;
 };
 
-// Float directions are used down to this tolerance: CG's recurrence residual then drifts from
+// Float directions are used down to this tolerance: the recurrence residual then drifts from
 // the true one by ~1e-7 |b|; a tighter solve runs in double.
 constexpr double kFloatDirectionsTolerance = 1e-5;
 
@@ -334,7 +327,7 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
   result.closure_rows = a.closure_rows();
   result.boundary_rows = a.boundary_rows();
 
-  std::vector<double> g(3 * ne), ag(a.rows()), y(a.rows(), 0.0), c(3 * ne);
+  std::vector<double> g(3 * ne), ag(a.rows()), c(3 * ne);
   oneapi::tbb::parallel_for(Range(0, ne, kGrainCheap), [&](const Range& rr) {
     for (std::size_t e = rr.begin(); e != rr.end(); ++e)
       for (int d = 0; d < 3; ++d) g[3 * a.column(static_cast<EdgeId>(e)) + d] = transport.gradient[e][d];
@@ -343,20 +336,23 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
   const double ag_norm = std::sqrt(dot(ag, ag));
   result.curl_before = ag_norm;
   // A field closed up to rounding needs no correction; solving for the rounding noise alone
-  // would only amplify it in the null space of A A^T.
+  // would only amplify it in the null space of A^T A.
   if (ag_norm <= 1e-12 * std::sqrt(dot(g, g))) {
     result.converged = true;
     return result;
   }
-  const NormalJacobi jacobi(a.closure_rows());
+  // W^1/2 A c = -W^1/2 A g, minimum-norm c.
+  std::vector<double> rhs(a.rows());
+  oneapi::tbb::parallel_for(Range(0, a.rows(), kGrainCheap), [&](const Range& rr) {
+    for (std::size_t k = rr.begin(); k != rr.end(); ++k) rhs[k] = -(k < a.closure_rows() ? kClosureScale : 1.0) * ag[k];
+  });
   const PcgParams cg{params.tolerance, params.max_iterations};
-  const PcgResult pcg = params.tolerance >= kFloatDirectionsTolerance
-                            ? solve_pcg(NormalOperator<float>(a), jacobi, ag, y, cg)
-                            : solve_pcg(NormalOperator<double>(a), jacobi, ag, y, cg);
-  result.iterations = pcg.iterations;
-  result.converged = pcg.converged;
+  const PcgResult solve = params.tolerance >= kFloatDirectionsTolerance
+                              ? solve_cgls(ScaledConstraints<float>(a), rhs, c, cg)
+                              : solve_cgls(ScaledConstraints<double>(a), rhs, c, cg);
+  result.iterations = solve.iterations;
+  result.converged = solve.converged;
 
-  a.apply_transpose<double>(y, c);
   std::vector<double> gc(3 * ne), res(a.rows());
   auto relative_residual = [&] {
     oneapi::tbb::parallel_for(Range(0, 3 * ne, kGrainCheap), [&](const Range& rr) {
@@ -365,9 +361,6 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
     a.apply(gc, res);
     return std::sqrt(dot(res, res)) / ag_norm;
   };
-  oneapi::tbb::parallel_for(Range(0, 3 * ne, kGrainCheap), [&](const Range& rr) {
-    for (std::size_t k = rr.begin(); k != rr.end(); ++k) c[k] = -c[k];
-  });
   result.residual_solved = relative_residual();
   if (!(result.residual_solved < 1)) {  // the solve failed to improve anything: keep g as it is
     result.converged = false;

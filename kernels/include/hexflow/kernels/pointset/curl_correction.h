@@ -2,11 +2,11 @@
 /// that make g + c closed around every FF-regular triangle and tangent to the boundary, then
 /// clamped to at most gamma |g_ij| per edge.
 ///
-/// Solved as CGNE: c = -A^T y with (A A^T) y = A g, by our Jacobi-preconditioned parallel CG on
-/// a matrix-free operator (A's closure rows are signed permutations, so only the triangle list
-/// and the per-edge incidences are stored). A A^T is only semi-definite (the four closure rows
-/// of a tet sum to zero), but the right-hand side A g lies in its range, so CG converges to the
-/// minimum-norm solution.
+/// Solved by CGLS (conjugate gradients on A^T A c = -A^T A g from c = 0, which stays in the
+/// range of A^T and so converges to the minimum-norm solution), on a matrix-free operator (A's
+/// closure rows are signed permutations, so only the triangle list and the per-edge incidences
+/// are stored), with the rows scaled to unit norm. A has dependent rows (the four closure rows
+/// of a tet sum to zero) but A g lies in its range, so the system is consistent.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -19,10 +19,14 @@ namespace hexflow::kernels {
 
 struct CurlCorrectionParams {
   double gamma = 0.35;       ///< max |c_ij| / |g_ij|; 0 turns the correction off
-  /// Relative residual of the CG solve. The clamp rounds the solution off anyway: on fandisk and
-  /// the bracket (0.7-0.9 M tets) 1e-3 and 1e-4 give PGP-singular counts within 0.3% of each
-  /// other, and 1e-4 takes 20% more iterations (and often exceeds 1000).
-  double tolerance = 1e-3;
+  /// Relative residual |A (g + c)| / |A g| (rows scaled to unit norm) at which the solve stops.
+  /// CGLS minimises the residual, not the error, so at one residual its error is larger than
+  /// the CGNE solve's of earlier versions: on the 1 M engine block 5e-4 gives the hex ratio
+  /// CGNE had at 1e-3 (Hnbr 89.2 vs 89.3%; 1e-3: 88.8%) in 349 iterations instead of 534.
+  /// The clamp rounds the solution off anyway (CGNE at 1e-3 and 1e-4 gave PGP-singular counts
+  /// within 0.3% of each other on fandisk and the bracket).
+  double tolerance = kDefaultTolerance;
+  static constexpr double kDefaultTolerance = 5e-4;
   int max_iterations = 1000;  ///< the clamp makes a longer solve moot; `converged` says if it stopped early
   /// A boundary face constrains the frame axis within acos(aligned_cos) of its normal.
   double aligned_cos = 0.9238795325112867;  // cos(pi/8), as the PGP locks

@@ -1,0 +1,175 @@
+// CGLS against Eigen's minimum-norm and least-squares solutions, its stopping rule against the
+// true residual, and its bits at several thread counts.
+#include <gtest/gtest.h>
+#include <oneapi/tbb/global_control.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdlib>
+#include <random>
+
+#include "hexflow/kernels/sparse/cgls.h"
+#include "hexflow/kernels/sparse/csr_assembly.h"
+
+namespace hexflow::kernels {
+namespace {
+
+// A as a CSR matrix and its transpose, for vectors of T; columns in blocks of `block`.
+template <class T>
+class CsrLeastSquares final : public LeastSquaresOperatorOf<T> {
+ public:
+  CsrLeastSquares(const CsrMatrix& a, const CsrMatrix& at, std::size_t block = 1) : a_(a), at_(at), block_(block) {}
+  std::size_t rows() const override { return a_.rows; }
+  std::size_t cols() const override { return a_.cols; }
+  std::size_t block() const override { return block_; }
+  double apply(std::span<const T> x, std::span<T> y) const override {
+    double yy = 0;
+    for (std::size_t r = 0; r < a_.rows; ++r) {
+      double acc = 0;
+      for (std::size_t k = a_.row_ptr[r]; k < a_.row_ptr[r + 1]; ++k) acc += a_.val[k] * double{x[a_.col[k]]};
+      y[r] = static_cast<T>(acc);
+      yy += acc * acc;
+    }
+    return yy;
+  }
+  void apply_double(std::span<const double> x, std::span<double> y) const override {
+    for (std::size_t r = 0; r < a_.rows; ++r) {
+      double acc = 0;
+      for (std::size_t k = a_.row_ptr[r]; k < a_.row_ptr[r + 1]; ++k) acc += a_.val[k] * x[a_.col[k]];
+      y[r] = acc;
+    }
+  }
+  void apply_transpose(std::size_t first, std::size_t last, std::span<const T> y, double* out) const override {
+    EXPECT_EQ(first % block_, 0u);
+    EXPECT_TRUE(last % block_ == 0 || last == at_.rows);
+    for (std::size_t c = first; c < last; ++c) {
+      double acc = 0;
+      for (std::size_t k = at_.row_ptr[c]; k < at_.row_ptr[c + 1]; ++k) acc += at_.val[k] * double{y[at_.col[k]]};
+      out[c - first] = acc;
+    }
+  }
+
+ private:
+  const CsrMatrix &a_, &at_;
+  std::size_t block_;
+};
+
+struct System {
+  Eigen::MatrixXd dense;
+  CsrMatrix a, at;
+};
+
+// rows x cols with `nnz_per_row` random entries per row; the last `dependent` rows are sums of
+// two earlier ones (a rank-deficient A, as the curl constraints of a tet are).
+System random_system(unsigned seed, index_t rows, index_t cols, int nnz_per_row, index_t dependent) {
+  std::mt19937 rng(seed);
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(rows, cols);
+  for (index_t r = 0; r + dependent < rows; ++r)
+    for (int k = 0; k < nnz_per_row; ++k) d(r, rng() % cols) += double(int(rng() % 17) - 8) / 4;
+  for (index_t r = rows - dependent; r < rows; ++r) d.row(r) = d.row(rng() % (rows - dependent)) + d.row(rng() % (rows - dependent));
+  std::vector<Triplet> t, tt;
+  for (index_t r = 0; r < rows; ++r)
+    for (index_t c = 0; c < cols; ++c)
+      if (d(r, c) != 0) t.push_back({r, c, d(r, c)}), tt.push_back({c, r, d(r, c)});
+  return {d, assemble_csr(rows, cols, t), assemble_csr(cols, rows, tt)};
+}
+
+std::vector<double> to_std(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+Eigen::VectorXd to_eigen(const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size())); }
+
+TEST(Cgls, ConsistentUnderdeterminedSystemGivesTheMinimumNormSolution) {
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const System s = random_system(seed, 120, 300, 5, 20);
+    const Eigen::VectorXd xtrue = Eigen::VectorXd::Random(300);
+    const Eigen::VectorXd b = s.dense * xtrue;  // in the range: consistent
+    const Eigen::VectorXd ref = s.dense.completeOrthogonalDecomposition().solve(b);
+    std::vector<double> x(300, 7.0);  // ignored: the solve starts from 0
+    const PcgResult r = solve_cgls(CsrLeastSquares<double>(s.a, s.at, 3), to_std(b), x, {1e-12, 5000});
+    ASSERT_TRUE(r.converged) << seed;
+    EXPECT_LE(r.relative_residual, 1e-12);
+    EXPECT_LT((to_eigen(x) - ref).norm(), 1e-9 * ref.norm()) << seed;
+    EXPECT_LT((s.dense * to_eigen(x) - b).norm(), 1e-12 * b.norm() * (1 + 1e-9)) << seed;
+  }
+}
+
+TEST(Cgls, InconsistentSystemApproachesTheLeastSquaresSolution) {
+  const System s = random_system(11, 200, 80, 4, 0);  // overdetermined, full column rank
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(200);
+  const Eigen::VectorXd ref = s.dense.colPivHouseholderQr().solve(b);
+  std::vector<double> x(80);
+  const PcgResult r = solve_cgls(CsrLeastSquares<double>(s.a, s.at), to_std(b), x, {1e-12, 400});
+  EXPECT_FALSE(r.converged);  // the residual cannot reach 1e-12 |b|
+  EXPECT_LT((to_eigen(x) - ref).norm(), 1e-8 * ref.norm());
+  EXPECT_NEAR(r.relative_residual, (s.dense * ref - b).norm() / b.norm(), 1e-9);
+}
+
+TEST(Cgls, StopsAtTheToleranceOfTheTrueResidual) {
+  const System s = random_system(5, 600, 1500, 6, 40);
+  const Eigen::VectorXd b = s.dense * Eigen::VectorXd::Random(1500);
+  int previous = 0;
+  for (double tol : {1e-2, 1e-5, 1e-10}) {
+    std::vector<double> x(1500);
+    const PcgResult r = solve_cgls(CsrLeastSquares<double>(s.a, s.at), to_std(b), x, {tol, 10000});
+    ASSERT_TRUE(r.converged) << tol;
+    const double truth = (s.dense * to_eigen(x) - b).norm() / b.norm();
+    EXPECT_LE(truth, tol) << tol;
+    EXPECT_NEAR(r.relative_residual, truth, 1e-3 * truth) << tol;
+    EXPECT_GT(r.iterations, previous) << tol;
+    previous = r.iterations;
+  }
+}
+
+TEST(Cgls, FloatDirectionsMeetAModerateTolerance) {
+  // Random sparse A are ill-conditioned enough that the float recurrences stall above 1e-5
+  // without the restarts.
+  for (unsigned seed = 8; seed <= 10; ++seed) {
+    std::srand(seed);
+    const System s = random_system(seed, 400, 1000, 6, 30);
+    const Eigen::VectorXd b = s.dense * Eigen::VectorXd::Random(1000);
+    const Eigen::VectorXd ref = s.dense.completeOrthogonalDecomposition().solve(b);
+    std::vector<double> xd(1000), xf(1000);
+    const PcgResult rd = solve_cgls(CsrLeastSquares<double>(s.a, s.at), to_std(b), xd, {1e-5, 10000});
+    const PcgResult rf = solve_cgls(CsrLeastSquares<float>(s.a, s.at), to_std(b), xf, {1e-5, 10000});
+    ASSERT_TRUE(rd.converged) << seed;
+    ASSERT_TRUE(rf.converged) << seed;
+    EXPECT_LE(rf.iterations, rd.iterations + rd.iterations / 4 + 2) << seed;
+    EXPECT_LT((s.dense * to_eigen(xf) - b).norm(), 1.01e-5 * b.norm()) << seed;
+    EXPECT_LT((to_eigen(xf) - ref).norm(), 1e-3 * ref.norm()) << seed;  // still the minimum-norm one
+  }
+}
+
+TEST(Cgls, ZeroRightHandSideGivesZero) {
+  const System s = random_system(3, 50, 90, 4, 0);
+  std::vector<double> x(90, 1.0);
+  const PcgResult r = solve_cgls(CsrLeastSquares<double>(s.a, s.at), std::vector<double>(50, 0.0), x, {1e-8, 100});
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ(x, std::vector<double>(90, 0.0));
+}
+
+TEST(Cgls, IdenticalBitsAtAnyThreadCount) {
+  // Large enough for several column chunks and parallel sums (no dense copy).
+  std::mt19937 rng(21);
+  std::vector<Triplet> t, tt;
+  for (index_t r = 0; r < 3000; ++r)
+    for (int k = 0; k < 8; ++k) {
+      const auto c = static_cast<index_t>(rng() % 19998);
+      const double v = double(int(rng() % 17) - 8) / 4;
+      t.push_back({r, c, v}), tt.push_back({c, r, v});
+    }
+  const System s{{}, assemble_csr(3000, 19998, t), assemble_csr(19998, 3000, tt)};
+  std::vector<double> b(3000);
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = std::sin(0.37 * double(i));
+  std::vector<std::vector<double>> xs;
+  for (int threads : {1, 2, 4}) {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, threads);
+    std::vector<double> x(19998);
+    EXPECT_TRUE(solve_cgls(CsrLeastSquares<float>(s.a, s.at, 3), b, x, {1e-4, 5000}).converged);
+    xs.push_back(x);
+  }
+  EXPECT_EQ(xs[0], xs[1]);
+  EXPECT_EQ(xs[0], xs[2]);
+}
+
+}  // namespace
+}  // namespace hexflow::kernels
