@@ -108,8 +108,8 @@ TEST(CurlCorrection, IsTheMinimumNormSolutionOfTheConstraints) {
 }
 
 TEST(CurlCorrection, StopsAtTheRequestedResidual) {
-  // --curl-tolerance: a looser solve stops earlier, and its residual |A (g + c)| / |A g|
-  // (recomputed from the solution; CG stopped on its recurrence) is within the tolerance asked for.
+  // --curl-tolerance: a looser solve stops earlier, and its residual (recomputed from the
+  // solution, rows of unit norm) is within the tolerance asked for.
   const CurlCase s = noisy_grid();
   kernels::CurlCorrectionParams p;
   p.gamma = 1e9;

@@ -39,8 +39,7 @@ SignedPermutation signed_permutation(CubeRotation r) {
 
 // The solver works on W^1/2 A with W = 1/3 on closure rows (three unit entries) and 1 on
 // boundary rows (one): every row of unit norm. That changes neither the solutions of A c = b
-// nor the minimum-norm one, only the norm CGLS minimises the residual in (the Jacobi scaling
-// the CGNE solve had).
+// nor the minimum-norm one, only the norm CGLS minimises the residual in (and stops in).
 const double kClosureScale = 1 / std::sqrt(3.0);
 
 // The entries of (W^1/2 A)^T per incidence, as signed "permutations" of the row's three
@@ -100,9 +99,6 @@ class ConstraintMatrix {
   std::size_t boundary_rows() const { return boundary_.size(); }
   // Column block of mesh edge e.
   std::size_t column(EdgeId e) const { return col_of_edge_[e]; }
-
-  // y = A x, x of 3 per column block.
-  void apply(std::span<const double> x, std::span<double> y) const { apply_norm<double>(x, y, 1.0); }
 
   // y = A x with the closure rows scaled by closure_scale (in double, stored as T); returns
   // y . y, summed per fixed block of rows in block order (bitwise identical at any thread
@@ -239,7 +235,7 @@ class ConstraintMatrix {
   std::vector<std::size_t> ptr_;
   std::vector<std::uint32_t> row_;  // first row of the incidence
   std::vector<std::uint8_t> op_;    // index into transpose_ops()
-  static constexpr std::size_t kTriBlock = 1024;  // triangles per partial sum of apply_dot
+  static constexpr std::size_t kTriBlock = 1024;  // triangles per partial sum of apply_norm
   mutable std::vector<double> partial_;
 };
 
@@ -264,8 +260,8 @@ class ScaledConstraints final : public LeastSquaresOperatorOf<T> {
   const ConstraintMatrix& a_;
 };
 
-// Float directions are used down to this tolerance: the recurrence residual then drifts from
-// the true one by ~1e-7 |b|; a tighter solve runs in double.
+// Float directions are used down to this tolerance: below it the float recurrences drift often
+// enough that CGLS's restarts would cost more than the halved memory traffic saves.
 constexpr double kFloatDirectionsTolerance = 1e-5;
 
 std::vector<TriId> regular_triangles(const std::vector<std::uint8_t>& ff_singular) {
@@ -332,34 +328,35 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
     for (std::size_t e = rr.begin(); e != rr.end(); ++e)
       for (int d = 0; d < 3; ++d) g[3 * a.column(static_cast<EdgeId>(e)) + d] = transport.gradient[e][d];
   });
-  a.apply(g, ag);
-  const double ag_norm = std::sqrt(dot(ag, ag));
-  result.curl_before = ag_norm;
+  // ag = W^1/2 A g: the residuals below are in the norm the solve stops in (rows of unit norm);
+  // curl_before is the plain |A g|.
+  const double ag_norm = std::sqrt(a.apply_norm<double>(g, ag, kClosureScale));
+  result.curl_before = std::sqrt(deterministic_sum(a.rows(), 0.0, [&](std::size_t k) {
+    return (k < a.closure_rows() ? 3.0 : 1.0) * ag[k] * ag[k];
+  }));
   // A field closed up to rounding needs no correction; solving for the rounding noise alone
   // would only amplify it in the null space of A^T A.
   if (ag_norm <= 1e-12 * std::sqrt(dot(g, g))) {
     result.converged = true;
     return result;
   }
-  // W^1/2 A c = -W^1/2 A g, minimum-norm c.
-  std::vector<double> rhs(a.rows());
+  // W^1/2 A c = -W^1/2 A g, minimum-norm c (ag becomes the right-hand side, then scratch).
   oneapi::tbb::parallel_for(Range(0, a.rows(), kGrainCheap), [&](const Range& rr) {
-    for (std::size_t k = rr.begin(); k != rr.end(); ++k) rhs[k] = -(k < a.closure_rows() ? kClosureScale : 1.0) * ag[k];
+    for (std::size_t k = rr.begin(); k != rr.end(); ++k) ag[k] = -ag[k];
   });
   const PcgParams cg{params.tolerance, params.max_iterations};
   const PcgResult solve = params.tolerance >= kFloatDirectionsTolerance
-                              ? solve_cgls(ScaledConstraints<float>(a), rhs, c, cg)
-                              : solve_cgls(ScaledConstraints<double>(a), rhs, c, cg);
+                              ? solve_cgls(ScaledConstraints<float>(a), ag, c, cg)
+                              : solve_cgls(ScaledConstraints<double>(a), ag, c, cg);
   result.iterations = solve.iterations;
   result.converged = solve.converged;
 
-  std::vector<double> gc(3 * ne), res(a.rows());
+  std::vector<double> gc(3 * ne);
   auto relative_residual = [&] {
     oneapi::tbb::parallel_for(Range(0, 3 * ne, kGrainCheap), [&](const Range& rr) {
       for (std::size_t k = rr.begin(); k != rr.end(); ++k) gc[k] = g[k] + c[k];
     });
-    a.apply(gc, res);
-    return std::sqrt(dot(res, res)) / ag_norm;
+    return std::sqrt(a.apply_norm<double>(gc, ag, kClosureScale)) / ag_norm;
   };
   result.residual_solved = relative_residual();
   if (!(result.residual_solved < 1)) {  // the solve failed to improve anything: keep g as it is

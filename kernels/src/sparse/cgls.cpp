@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "hexflow/engine/errors.h"
@@ -19,8 +20,10 @@ using Range = oneapi::tbb::blocked_range<std::size_t>;
 // added in chunk order, so the sums depend on the size only, not on the threads.
 constexpr std::size_t kChunk = 4096;
 
-// The fall of |r|^2 that the recurrence follows before r is recomputed.
+// The fall of |r|^2 or |s|^2 that one cycle follows before r is recomputed.
 constexpr double kRecurrenceRange = 1e-10;
+// A cycle that lowers the true |r|^2 by less than this fraction ends the solve.
+constexpr double kMinProgress = 1e-12;
 
 std::size_t chunk_length(std::size_t block) { return block * std::max<std::size_t>(1, kChunk / block); }
 
@@ -77,40 +80,48 @@ PcgResult solve_cgls(const LeastSquaresOperatorOf<T>& a, std::span<const double>
   oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& rg) {
     for (std::size_t k = rg.begin(); k != rg.end(); ++k) x[k] = 0;
   });
+  if (!std::isfinite(bb)) {  // a NaN or an overflowing b: nothing to solve for
+    result.relative_residual = std::numeric_limits<double>::quiet_NaN();
+    return result;
+  }
   if (bb == 0) {
     result.converged = true;
     return result;
   }
+  // CGLS runs in cycles. The recurrence for |r|^2 cancels down to about 1e-16 of its starting
+  // value (iterating on below that only adds noise, much of it in the kernel of A), and with
+  // float directions s drifts from A^T r by the rounding of q (on an ill-conditioned A, s then
+  // goes to 0 while the true residual stalls). So a cycle ends when the tolerance or the
+  // iteration limit is reached, or |r|^2 or |s|^2 fell by kRecurrenceRange since its start;
+  // then r = b - A x is recomputed in double and, unless that is within the tolerance, out of
+  // iterations, or no better than at the cycle's start (the least-squares solution of an
+  // inconsistent system, or a floor of the rounding), the next cycle starts from it.
   start_directions(b);  // r_0 = b
-  // The recurrence for |r|^2 cancels down to about 1e-16 of its starting value (iterating on
-  // below that only adds noise, much of it in the kernel of A), and with float directions s
-  // drifts from A^T r by the rounding of q (on an ill-conditioned A, s then goes to 0 while
-  // the true residual stalls): before the solve stops, and whenever |r|^2 or |s|^2 fell by
-  // 1e-10 since the last start, r = b - A x is recomputed in double and CGLS restarts from it.
   double rr_start = bb;
-  auto restart = [&] {
-    r.resize(m);
-    a.apply_double(x, r);
-    oneapi::tbb::parallel_for(Range(0, m, kGrainCheap), [&](const Range& rg) {
-      for (std::size_t i = rg.begin(); i != rg.end(); ++i) r[i] = b[i] - r[i];
-    });
-    rr = rr_start = deterministic_sum(m, 0.0, [&](std::size_t i) { return r[i] * r[i]; });
-    if (rr > target) start_directions(r);
-  };
   int it = 0;
-  bool exact = true;  // rr (and s) are those of x itself, not of the recurrences
+  bool exact = true;  // rr is that of x itself, not of the recurrence
   while (true) {
-    // (Right after a restart rr_start = rr and gamma_start = gamma, so only the stopping tests
-    // can hold, or gamma = 0: x solves the least-squares problem.)
     if (rr <= target || rr <= kRecurrenceRange * rr_start || gamma <= kRecurrenceRange * gamma_start ||
         it >= params.max_iterations) {
-      if (exact) break;
-      restart();
-      exact = true;
+      if (!exact) {
+        r.resize(m);
+        a.apply_double(x, r);
+        oneapi::tbb::parallel_for(Range(0, m, kGrainCheap), [&](const Range& rg) {
+          for (std::size_t i = rg.begin(); i != rg.end(); ++i) r[i] = b[i] - r[i];
+        });
+        rr = deterministic_sum(m, 0.0, [&](std::size_t i) { return r[i] * r[i]; });
+        exact = true;
+      }
+      if (rr <= target || it >= params.max_iterations || !(rr < (1 - kMinProgress) * rr_start)) break;
+      rr_start = rr;
+      start_directions(r);
       continue;
     }
     const double delta = a.apply(p, q);  // q = A p, |q|^2
-    if (!(delta > 0)) break;             // breakdown (A p = 0 for p = A^T r != 0: rounding)
+    if (!(delta > 0)) {                  // breakdown (A p = 0 for p = A^T r != 0: rounding)
+      gamma = 0;                         // ends the cycle
+      continue;
+    }
     exact = false;
     const double alpha = gamma / delta;
     for_transpose_chunks<T>(a, q, [&](std::size_t c, std::size_t first, std::size_t last, const double* acc) {
@@ -131,7 +142,6 @@ PcgResult solve_cgls(const LeastSquaresOperatorOf<T>& a, std::span<const double>
     });
     if (++it % 16 == 0) progress_tick();
   }
-  if (!exact) restart();
   result.iterations = it;
   result.relative_residual = std::sqrt(rr / bb);
   result.converged = rr <= target;

@@ -19,7 +19,7 @@ namespace hexflow::kernels {
 
 struct CurlCorrectionParams {
   double gamma = 0.35;       ///< max |c_ij| / |g_ij|; 0 turns the correction off
-  /// Relative residual |A (g + c)| / |A g| (rows scaled to unit norm) at which the solve stops.
+  /// Relative residual at which the solve stops (CurlCorrectionResult::residual_solved).
   /// CGLS minimises the residual, not the error, so at one residual its error is larger than
   /// the CGNE solve's of earlier versions: on the 1 M engine block 5e-4 gives the hex ratio
   /// CGNE had at 1e-3 (Hnbr 89.2 vs 89.3%; 1e-3: 88.8%) in 349 iterations instead of 534.
@@ -38,8 +38,10 @@ struct CurlCorrectionResult {
   std::size_t boundary_rows = 0;  ///< one per (boundary edge, frame axis along a face normal)
   std::size_t clamped_edges = 0;  ///< edges whose correction the gamma clamp shortened
   double curl_before = 0;         ///< |A g| (root of the summed squared closure/boundary defects)
-  double residual_solved = 0;     ///< |A (g + c)| / |A g| of the unclamped solution
-  double residual_clamped = 0;    ///< |A (g + c)| / |A g| after the clamp
+  /// |W^1/2 A (g + c)| / |W^1/2 A g| of the unclamped solution, W scaling A's rows to unit
+  /// norm (closure rows by 1/sqrt 3): the norm the solve stops in, so <= tolerance if converged.
+  double residual_solved = 0;
+  double residual_clamped = 0;    ///< the same after the clamp
   int iterations = 0;
   bool converged = false;
 };

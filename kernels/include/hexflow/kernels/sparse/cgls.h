@@ -2,7 +2,8 @@
 /// a consistent system A x = b (underdetermined, rank-deficient rows allowed), it converges to
 /// the minimum-norm solution. It minimises |b - A x| over the Krylov space, so it reaches a
 /// residual tolerance in no more iterations than CG on A A^T (CGNE) does, and its vectors are
-/// of A's columns, not of its rows. Bitwise reproducible at any thread count.
+/// of A's columns, not of its rows (in exact arithmetic: with rounding, see the cycles below).
+/// Bitwise reproducible at any thread count.
 #pragma once
 #include <cstddef>
 #include <span>
@@ -32,14 +33,18 @@ class LeastSquaresOperatorOf {
 };
 
 /// Solves A x = b in the least-squares sense from x = 0 (x's input is ignored) until the
-/// residual estimate |b - A x| <= tolerance |b|, or max_iterations. Per iteration one product
-/// by A (with |q|^2) and one by A^T fused with the updates of x and of s = A^T r; the residual
-/// norm follows the recurrence |r_k+1|^2 = |r_k|^2 - alpha_k |s_k|^2 (no vector of rows is
-/// kept); before it stops, r = b - A x is recomputed in double, and where the recurrences had
-/// drifted (cancellation near 1e-8 |b|, float rounding) and r misses the tolerance, CGLS
-/// restarts from it. relative_residual is that true |b - A x| / |b|.
-/// With T = float, b, the directions p and their images q = A p are rounded to float; x, s and
-/// every sum stay double: for tolerances well above 1e-6.
+/// residual |b - A x| <= tolerance |b|, or max_iterations. Per iteration one product by A (with
+/// |q|^2), one by A^T fused with the updates of x and of s = A^T r (recurred, as in the textbook
+/// CGLS), and the update of p; no vector of rows is kept: |r|^2 follows the recurrence
+/// |r_k+1|^2 = |r_k|^2 - alpha_k |s_k|^2. It runs in cycles: when the recurrences have fallen
+/// 1e10 (they drift: cancellation, float rounding) or the solve would stop, r = b - A x is
+/// recomputed in double, and unless it is within the tolerance, out of iterations or no lower
+/// than at the cycle's start (the least-squares solution of an inconsistent system), CGLS restarts
+/// from it. relative_residual is that true |b - A x| / |b|; iterations counts products by A
+/// (the restarts' are not counted). One operator object serves one solve at a time.
+/// With T = float, the directions p and their images q = A p are rounded to float; x, s and
+/// every sum stay double, and the restarts keep the result honest at any tolerance (below
+/// ~1e-6 they come often: use double there).
 template <class T>
 PcgResult solve_cgls(const LeastSquaresOperatorOf<T>& a, std::span<const double> b, std::span<double> x,
                      const PcgParams& params);
