@@ -2,6 +2,7 @@
 
 #include <oneapi/tbb/parallel_reduce.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -16,15 +17,31 @@ double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 int orient3d_exact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   using namespace detail;
-  Expansion u[3], v[3], w[3];
-  for (int k = 0; k < 3; ++k) {
+  std::array<Expansion<2>, 3> u, v, w;
+  for (std::size_t k = 0; k < 3; ++k) {
     u[k] = difference(b[k], a[k]);
     v[k] = difference(c[k], a[k]);
     w[k] = difference(d[k], a[k]);
   }
-  auto minor = [&](int i, int j) { return add(multiply(v[i], w[j]), negate(multiply(v[j], w[i]))); };
-  const Expansion det =
-      add(add(multiply(u[0], minor(1, 2)), negate(multiply(u[1], minor(0, 2)))), multiply(u[2], minor(0, 1)));
+  // The cofactor (i, j): v_i w_j - v_j w_i, at most 16 components.
+  auto minor = [&](std::size_t i, std::size_t j, Expansion<16>& m) {
+    Expansion<8> t;
+    multiply(v[i], w[j], m);
+    multiply(v[j], w[i], t);
+    negate(t);
+    add(m, t);
+  };
+  // det = u_0 M_12 - u_1 M_02 + u_2 M_01, at most 3 x 64 components.
+  Expansion<192> det;
+  Expansion<16> m;
+  Expansion<64> t;
+  const std::size_t rows[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+  for (std::size_t k = 0; k < 3; ++k) {
+    minor(rows[k][0], rows[k][1], m);
+    multiply(u[k], m, t);
+    if (k == 1) negate(t);
+    add(det, t);
+  }
   return sign(det);
 }
 

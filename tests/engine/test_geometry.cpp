@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "hexflow/datasets/structured_grid.h"
@@ -40,6 +42,45 @@ TEST(Geometry, Orient3dIsExactBeyondTheFilter) {
     const Vec3 s = i % 2 ? Vec3(u(rng), u(rng), u(rng)) : Vec3(p + 0.5 * (q - p) + 0.25 * (r - p));
     EXPECT_EQ(orient3d(p, q, r, s), orient3d_exact(p, q, r, s));
   }
+}
+
+// Coordinates k 2^-20 with |k| < 2^39: every difference is exact in double and the determinant
+// of the differences, in units of 2^-60, fits an __int128: the exact sign to compare with.
+__extension__ typedef __int128 Int128;  // GCC's, exact here
+int reference_orientation(const std::array<std::array<std::int64_t, 3>, 4>& k) {
+  Int128 u[3], v[3], w[3];
+  for (int i = 0; i < 3; ++i) u[i] = k[1][i] - k[0][i], v[i] = k[2][i] - k[0][i], w[i] = k[3][i] - k[0][i];
+  const Int128 det = u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+                       u[2] * (v[0] * w[1] - v[1] * w[0]);
+  return det > 0 ? 1 : det < 0 ? -1 : 0;
+}
+
+TEST(Geometry, Orient3dEqualsAnIntegerReferenceOnNearlyCoplanarPoints) {
+  std::mt19937_64 rng(11);
+  const std::int64_t range = std::int64_t{1} << 39;
+  std::uniform_int_distribution<std::int64_t> big(-range + 2, range - 2), small(-1000, 1000);
+  int counts[3] = {0, 0, 0};
+  for (int i = 0; i < 20000; ++i) {
+    std::array<std::array<std::int64_t, 3>, 4> k{};
+    for (int j = 0; j < 3; ++j)
+      for (int d = 0; d < 3; ++d) k[j][d] = i % 3 == 0 ? big(rng) / 4 : (i % 3 == 1 ? k[0][d] + small(rng) : big(rng) / 4);
+    if (i % 3 == 1)  // a tiny triangle far from the origin
+      for (int d = 0; d < 3; ++d) k[0][d] = big(rng) / 2, k[1][d] = k[0][d] + small(rng), k[2][d] = k[0][d] + small(rng);
+    // d = b + c - a (coplanar), then nudged by -1, 0 or 1 unit in one coordinate.
+    for (int d = 0; d < 3; ++d) k[3][d] = k[1][d] + k[2][d] - k[0][d];
+    k[3][static_cast<std::size_t>(i % 3)] += (i / 3) % 3 - 1;
+    std::array<Vec3, 4> p;
+    for (int j = 0; j < 4; ++j)
+      for (int d = 0; d < 3; ++d) p[j][d] = std::ldexp(static_cast<double>(k[j][d]), -20);
+    const int ref = reference_orientation(k);
+    ++counts[ref + 1];
+    ASSERT_EQ(orient3d_exact(p[0], p[1], p[2], p[3]), ref) << i;
+    ASSERT_EQ(orient3d(p[0], p[1], p[2], p[3]), ref) << i;
+    ASSERT_EQ(orient3d(p[1], p[0], p[2], p[3]), -ref) << i;
+  }
+  EXPECT_GT(counts[0], 1000);  // each sign occurs often
+  EXPECT_GT(counts[1], 1000);
+  EXPECT_GT(counts[2], 1000);
 }
 
 TEST(Geometry, BoundingBoxOfPoints) {
