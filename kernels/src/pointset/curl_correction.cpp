@@ -73,9 +73,9 @@ const std::array<SignedPermutation, CubeRotation::kCount>& rotations() {
   return table;
 }
 
-// The constraint matrix A, matrix-free, in its own numbering: columns (3 per edge) and closure
-// rows (3 per FF-regular triangle) both in Morton order of the edge midpoints / triangle
-// centroids, then one row per boundary row. Each product is a gather of neighbour values; in the
+// The constraint matrix A, matrix-free, in its own numbering: columns (3 per edge) in Morton
+// order of the edge midpoints, closure rows (3 per FF-regular triangle) in the order a sweep of
+// the columns first meets them, then one row per boundary row. Each product is a gather of neighbour values; in the
 // mesh's numbering those reads miss the cache almost every time (measured: 2/3 of the solve's
 // cycles waited on two loads), along a space-filling curve they mostly hit.
 class ConstraintMatrix {
@@ -86,7 +86,7 @@ class ConstraintMatrix {
       : num_edges_(edges.edges.size()), num_tris_(regular.size()) {
     const MortonCoder code(bounding_box(points));
     number_columns(code, points, edges);
-    number_rows(code, points, tris, regular, transport);
+    number_rows(tris, regular, transport);
     boundary_.resize(boundary.size());
     for (std::size_t b = 0; b < boundary.size(); ++b)
       boundary_[b] = {static_cast<EdgeId>(col_of_edge_[boundary[b].edge]), boundary[b].axis};
@@ -164,17 +164,25 @@ class ConstraintMatrix {
     col_of_edge_ = rank_by_key(key);
   }
 
-  void number_rows(const MortonCoder& code, std::span<const Vec3> points, const MeshTriangles& tris,
-                   const std::vector<TriId>& regular,
-                   const EdgeTransport& transport) {
-    std::vector<std::uint64_t> key(num_tris_);
+  // Triangles in the order the column sweep of A^T first reaches them (columns in Morton
+  // order): its gathers then read rows numbered just before, and A's gathers per triangle read
+  // columns near the one that numbered it. (Morton order of the centroids left the A^T gather
+  // waiting on memory half of its time: a triangle's three edges reach it far apart.)
+  void number_rows(const MeshTriangles& tris, const std::vector<TriId>& regular, const EdgeTransport& transport) {
+    std::vector<std::uint64_t> pairs(3 * num_tris_);
     oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
-      for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
-        const auto& v = tris.verts[regular[k]];
-        key[k] = code((points[v[0]] + points[v[1]] + points[v[2]]) / 3.0);
-      }
+      for (std::size_t k = rr.begin(); k != rr.end(); ++k)
+        for (std::size_t role = 0; role < 3; ++role)
+          pairs[3 * k + role] = (std::uint64_t{col_of_edge_[tris.edges[regular[k]][role]]} << 32) | k;
     });
-    const std::vector<index_t> order = order_by_key(key);
+    oneapi::tbb::parallel_sort(pairs.begin(), pairs.end());  // unique keys: deterministic
+    std::vector<index_t> order;
+    order.reserve(num_tris_);
+    std::vector<std::uint8_t> seen(num_tris_, 0);
+    for (std::uint64_t pr : pairs) {
+      const std::size_t k = pr & 0xffffffffu;
+      if (!seen[k]) seen[k] = 1, order.push_back(static_cast<index_t>(k));
+    }
     tri_cols_.resize(num_tris_);
     tri_rot_.resize(num_tris_);
     oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
