@@ -2,6 +2,7 @@
 // ways to label the tet with the root's corners (24, less those a symmetry of the template
 // relates: Template::root_labellings), walk the template's arcs through facet
 // adjacency while extending an injective corner map; then validate, merge face slivers, score.
+#include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_sort.h>
 
@@ -85,17 +86,12 @@ struct Active {
   const Template* tp;
   std::vector<std::uint16_t> need;
   std::vector<std::vector<StepCorner>> step_corners;
-  // Per root labelling, its walk's tree steps out of the root (the BFS's first, up to 4): the root
-  // facet each crosses, whether the tet it reaches is in a root role (canonical-root test), and
-  // the bits of that neighbour's corner mask (in the root's numbering, RootNeighbours::mask) its
-  // corners need. They are tested before any walk, exactly as the walk would test them.
-  struct RootStep {
-    std::uint8_t facet;
-    bool orbit;
-    std::uint16_t need;
-  };
-  std::size_t num_root_steps = 0;
-  std::vector<std::array<RootStep, 4>> root_steps;
+  // Per root labelling, its walk's tree steps out of the root (the BFS's first, up to 4) as one
+  // word to test against RootNeighbours::steps: per root facet f crossed, in bits 16f..16f+15,
+  // the bits of that neighbour's corner mask (in the root's numbering) its corners need, plus
+  // kStepValid and, where the tet reached is in a root role (canonical-root test), kStepAbove.
+  // They are tested for all labellings at once before any walk, exactly as the walk tests them.
+  std::vector<std::uint64_t> step_need;
 };
 
 // The root's four neighbours (across its facets; kInvalid on the border), their apices, and their
@@ -103,10 +99,13 @@ struct Active {
 // with the apex in place lf, so a bit 4a+d of `mask[lf]` speaks of root places a and d. Every
 // labelling of every template starts its walk with these neighbours, and most walks end there:
 // testing those steps' corners for all labellings at once costs a few bit operations.
+// `steps` packs per facet f, in bits 16f..16f+15, that mask, kStepValid when the neighbour exists
+// and kStepAbove when its id is above the root's: a corner mask never sets bits 4a+a (0, 5).
+constexpr std::uint64_t kStepValid = 1u << 0, kStepAbove = 1u << 5;
 struct RootNeighbours {
   std::array<TetId, 4> tet;
   std::array<index_t, 4> apex;
-  std::array<std::uint16_t, 4> mask;
+  std::uint64_t steps;
 };
 
 struct Matcher {
@@ -114,7 +113,7 @@ struct Matcher {
   const TetAdjacency& adj;
   const RecombineParams& params;
   double max_dev;  // radians
-  double cos_bound;  // sin(max_dev) plus slack: see corner_plausible
+  double cos_bound2;  // (sin(max_dev) plus slack)^2: see corner_plausible
   std::vector<std::uint16_t> masks{};  // per tet, tet_corner_mask
 
   // Quad corners whose labels are all known (the root's before the walk, then each step's), against
@@ -123,11 +122,12 @@ struct Matcher {
   // sin(max_dev); the slack keeps this on the safe side of finish()'s acos (it only drops what
   // finish() would reject; the mirror finish() may apply maps quad corners to quad corners).
   bool corner_plausible(index_t a, index_t b, index_t c) const {
+    // Squared, without the square roots: the slack in cos_bound dwarfs the rounding difference.
     const Vec3& p = mesh.points[a];
     const Vec3 u = mesh.points[b] - p, v = mesh.points[c] - p;
-    const double nu = u.norm(), nv = v.norm();
-    if (nu == 0 || nv == 0) return false;  // finish() counts a degenerate corner as the worst
-    return !(std::abs(u.dot(v)) > cos_bound * (nu * nv));
+    const double uu = u.squaredNorm(), vv = v.squaredNorm(), uv = u.dot(v);
+    if (uu == 0 || vv == 0) return false;  // finish() counts a degenerate corner as the worst
+    return !(uv * uv > cos_bound2 * (uu * vv));
   }
   bool corners_plausible(const std::vector<StepCorner>& corners, const std::array<index_t, 8>& phi, TetId b) const {
     if (!(max_dev < std::numbers::pi / 2)) return true;
@@ -172,10 +172,10 @@ struct Matcher {
   RootNeighbours neighbours(TetId t) const {
     RootNeighbours r{};
     const Tet& rt = mesh.tets[t];
+    r.steps = 0;
     for (std::size_t lf = 0; lf < 4; ++lf) {
       r.apex[lf] = kInvalid;
       r.tet[lf] = across(t, static_cast<int>(lf), &r.apex[lf]);
-      r.mask[lf] = 0;
       if (r.tet[lf] == kInvalid) continue;
       const Tet& bt = mesh.tets[r.tet[lf]];
       std::array<int, 4> place{};  // root place -> the neighbour's local index
@@ -184,10 +184,12 @@ struct Matcher {
       // contract); a violation would make the masks below answer for the wrong corners.
       HEXFLOW_ASSERT(std::find(place.begin(), place.end(), -1) == place.end());
       const std::uint16_t bm = masks[r.tet[lf]];
+      std::uint64_t word = kStepValid | (r.tet[lf] > t ? kStepAbove : 0);
       for (int a = 0; a < 4; ++a)
         for (int d = 0; d < 4; ++d)
           if (a != d && ((bm >> (4 * place[static_cast<std::size_t>(a)] + place[static_cast<std::size_t>(d)])) & 1u))
-            r.mask[lf] = static_cast<std::uint16_t>(r.mask[lf] | (1u << (4 * a + d)));
+            word |= std::uint64_t{1} << (4 * a + d);
+      r.steps |= word << (16 * lf);
     }
     return r;
   }
@@ -199,19 +201,18 @@ struct Matcher {
     const Tet& rt = mesh.tets[root];
     const std::size_t n = tp.rep.tets.size();
     const int nc = num_corners(tp.type);
+    // The labellings whose root corners and steps out of the root pass (the walk below makes the
+    // same tests again): a corner far from 90 degrees, the border, a neighbour in a root role
+    // smaller than the root. Branch-free: most labellings of most roots fail here.
+    HEXFLOW_ASSERT(tp.root_labellings.size() <= 32);
+    std::uint32_t pass = 0;
     for (std::size_t li = 0; li < tp.root_labellings.size(); ++li) {
-      const std::uint16_t need = act.need[li];
-      if ((root_mask & need) != need) continue;  // a root corner far from 90 degrees
+      const bool ok = (root_mask & act.need[li]) == act.need[li] && (rn.steps & act.step_need[li]) == act.step_need[li];
+      pass |= static_cast<std::uint32_t>(ok) << li;
+    }
+    for (; pass != 0; pass &= pass - 1) {
+      const auto li = static_cast<std::size_t>(std::countr_zero(pass));
       const LabelTet& perm = tp.root_labellings[li];
-      // The steps out of the root, without labels (the walk below makes the same tests again):
-      // the border, a neighbour in a root role smaller than the root, a corner far from 90 degrees.
-      bool pass = true;
-      for (std::size_t j = 0; j < act.num_root_steps && pass; ++j) {
-        const Active::RootStep& rs = act.root_steps[li][j];
-        const TetId b = rn.tet[rs.facet];
-        pass = b != kInvalid && !(rs.orbit && b < root) && (rn.mask[rs.facet] & rs.need) == rs.need;
-      }
-      if (!pass) continue;
       std::array<index_t, 8> phi;
       phi.fill(kInvalid);
       std::array<TetId, 7> node{};
@@ -308,7 +309,8 @@ struct Matcher {
       const auto& v = qf[q];
       std::array<index_t, 4> w{};
       for (int k = 0; k < 4; ++k) w[static_cast<std::size_t>(k)] = c.corners[v[static_cast<std::size_t>(k)]];
-      if (detail::max_corner_deviation(P[w[0]], P[w[1]], P[w[2]], P[w[3]]) > max_dev) return false;
+      const std::array<double, 4> angles = detail::quad_corner_angles(P[w[0]], P[w[1]], P[w[2]], P[w[3]]);
+      if (detail::max_corner_deviation(angles) > max_dev) return false;
       // The template face that this final face is (the mirror permutes faces).
       std::size_t tq = qf.size();
       int tdiag = 0;
@@ -327,7 +329,8 @@ struct Matcher {
       }
       // A quad folded along its diagonal by more than the angle threshold is no hex face: this
       // drops the folded 5-tet "hex" around the sliver of a 7-tet decomposition (docs Sec. 8.3).
-      if (detail::quad_bend(P[w[0]], P[w[1]], P[w[2]], P[w[3]], tdiag) > max_dev) return false;
+      const double bend = detail::quad_bend(P[w[0]], P[w[1]], P[w[2]], P[w[3]], tdiag);
+      if (bend > max_dev) return false;
       c.diagonals[q] = static_cast<std::uint8_t>(1u << tdiag);
       int final_diag = tdiag;
       // What lies outside the two halves of the face (kInvalid: the border of the mesh).
@@ -359,7 +362,7 @@ struct Matcher {
       // A face half on the border and half inside would leave the border with a triangle that is
       // no cell's face: the boundary of the result would not be closed.
       if ((outside[0] == kInvalid) != (outside[1] == kInvalid)) return false;
-      c.error += detail::quad_error(P[w[0]], P[w[1]], P[w[2]], P[w[3]], final_diag);
+      c.error += detail::quad_error(angles, final_diag == tdiag ? bend : detail::quad_bend(P[w[0]], P[w[1]], P[w[2]], P[w[3]], final_diag));
     }
     if (tp.type == CellType::Hex && !(hex_scaled_jacobian(P, c.corners) > params.min_scaled_jacobian)) return false;
     return true;
@@ -389,27 +392,27 @@ std::vector<std::uint16_t> root_corner_needs(const Template& tp) {
   return need;
 }
 
-// Active::num_root_steps and root_steps of `tp`, whose steps' corners are `plans`.
+// Active::step_need of `tp`, whose steps' corners are `plans`.
 void root_step_needs(const Template& tp, const std::vector<std::vector<StepCorner>>& plans, Active& act) {
-  act.num_root_steps = 0;
-  while (act.num_root_steps < tp.steps.size() && tp.steps[act.num_root_steps].from == 0 && tp.steps[act.num_root_steps].tree)
-    ++act.num_root_steps;
-  HEXFLOW_ASSERT(act.num_root_steps >= 1 && act.num_root_steps <= 4);
+  std::size_t num_root_steps = 0;
+  while (num_root_steps < tp.steps.size() && tp.steps[num_root_steps].from == 0 && tp.steps[num_root_steps].tree)
+    ++num_root_steps;
+  HEXFLOW_ASSERT(num_root_steps >= 1 && num_root_steps <= 4);
   const LabelTet& r = tp.rep.tets[0];
   for (const LabelTet& perm : tp.root_labellings) {
-    std::array<Active::RootStep, 4> steps{};
-    for (std::size_t j = 0; j < act.num_root_steps; ++j) {
+    std::uint64_t word = 0;
+    for (std::size_t j = 0; j < num_root_steps; ++j) {
       const WalkStep& st = tp.steps[j];
       const auto opp = static_cast<std::size_t>(std::find(r.begin(), r.end(), st.opposite) - r.begin());
       const std::uint8_t lf = perm[opp];
       // A label's root place: the apex takes the place of the crossed facet's opposite vertex.
       auto place = [&](std::uint8_t label) { return label == st.apex ? static_cast<int>(lf) : root_place(tp, perm, label); };
-      std::uint16_t m = 0;
+      std::uint64_t m = kStepValid | (tp.root_orbit[st.to] != 0 ? kStepAbove : 0);
       for (const StepCorner& sc : plans[j])
-        if (sc.fourth != kNotInTet) m = static_cast<std::uint16_t>(m | (1u << (4 * place(sc.c[0]) + place(sc.fourth))));
-      steps[j] = {lf, tp.root_orbit[st.to] != 0, m};
+        if (sc.fourth != kNotInTet) m |= std::uint64_t{1} << (4 * place(sc.c[0]) + place(sc.fourth));
+      word |= m << (16 * lf);
     }
-    act.root_steps.push_back(steps);
+    act.step_need.push_back(word);
   }
 }
 
@@ -455,7 +458,8 @@ bool precedes(const Candidate& a, const Candidate& b) {
 std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params) {
   HEXFLOW_ASSERT(adj.opposite.size() == 4 * mesh.tets.size());
   const double max_dev = params.max_angle_deviation_deg * std::numbers::pi / 180.0;
-  Matcher m{mesh, adj, params, max_dev, std::sin(max_dev) + 1e-9};
+  const double cos_bound = std::sin(max_dev) + 1e-9;
+  Matcher m{mesh, adj, params, max_dev, cos_bound * cos_bound};
   m.masks.resize(mesh.tets.size());
   oneapi::tbb::parallel_for(std::size_t{0}, mesh.tets.size(), [&](std::size_t t) { m.masks[t] = m.tet_corner_mask(mesh.tets[t]); });
   std::vector<Active> active;
@@ -463,7 +467,7 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
     if (!on) return;
     const auto& ts = templates(t);
     for (std::size_t i = 0; i < ts.size(); ++i) {
-      Active a{static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), 0, {}};
+      Active a{static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), {}};
       root_step_needs(ts[i], a.step_corners, a);
       active.push_back(std::move(a));
     }
@@ -474,6 +478,7 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
   const std::size_t nt = mesh.tets.size();
   const std::size_t chunks = (nt + kMatchGrain - 1) / kMatchGrain;
   std::vector<std::vector<Candidate>> per_chunk(chunks);
+  std::vector<std::array<std::size_t, 4>> at(chunks + 1);  // per chunk, then where its keys of each type start
   oneapi::tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ci) {
     progress_tick();  // thread-safe hook: lets a front end show that matching goes on
     std::vector<Candidate>& out = per_chunk[ci];
@@ -488,21 +493,47 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
       local.erase(std::unique(local.begin(), local.end(), same_primitive), local.end());
       out.insert(out.end(), local.begin(), local.end());
     }
+    for (const Candidate& c : out) ++at[ci + 1][static_cast<std::size_t>(c.type)];
   });
-  std::size_t total = 0;
-  for (const auto& v : per_chunk) total += v.size();
-  std::vector<Candidate> all;
-  all.reserve(total);
-  for (auto& v : per_chunk) {
-    all.insert(all.end(), v.begin(), v.end());
-    std::vector<Candidate>().swap(v);
-  }
   // No copy of a primitive is left: all its matches start from its canonical root (the smallest
   // tet in a root role, the same tets for every labelling, as these differ by the template's
   // automorphisms), and that root's own list was deduplicated above (tested: every template in
   // every symmetry gives one candidate, and TetGen meshes give no repeated tet set). So one sort
-  // by the total order precedes() is all that is left.
-  oneapi::tbb::parallel_sort(all.begin(), all.end(), precedes);
+  // by the total order precedes() is all that is left: it is strict, so the result does not
+  // depend on the order the chunks are read in. The sort moves 16-B keys, not 104-B candidates,
+  // one range per cell type (the first key of precedes()), then gathers the candidates.
+  struct Key {
+    double error;
+    const Candidate* c;
+  };
+  std::array<std::size_t, 4> total{};
+  for (std::size_t ty = 0; ty < 4; ++ty) {
+    std::size_t sum = 0;
+    for (std::size_t ci = 0; ci <= chunks; ++ci) {
+      sum += at[ci][ty];
+      at[ci][ty] = sum;
+    }
+    total[ty] = sum;
+  }
+  std::array<std::size_t, 5> type_begin{};
+  for (std::size_t ty = 0; ty < 4; ++ty) type_begin[ty + 1] = type_begin[ty] + total[ty];
+  std::vector<Key> keys(type_begin[4]);
+  oneapi::tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ci) {
+    std::array<std::size_t, 4> next{};
+    for (std::size_t ty = 0; ty < 4; ++ty) next[ty] = type_begin[ty] + at[ci][ty];
+    for (const Candidate& c : per_chunk[ci]) keys[next[static_cast<std::size_t>(c.type)]++] = {c.error, &c};
+  });
+  for (std::size_t ty = 0; ty < 4; ++ty)
+    oneapi::tbb::parallel_sort(keys.begin() + static_cast<std::ptrdiff_t>(type_begin[ty]),
+                               keys.begin() + static_cast<std::ptrdiff_t>(type_begin[ty + 1]), [](const Key& x, const Key& y) {
+                                 if (x.error != y.error) return x.error < y.error;
+                                 return x.c->tets < y.c->tets;
+                               });
+  std::vector<Candidate> all(keys.size());
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, keys.size(), kGrainCheap),
+                            [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i) all[i] = *keys[i].c;
+                            });
   return all;
 }
 

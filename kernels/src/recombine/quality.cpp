@@ -17,14 +17,19 @@ double angle_between(const Vec3& u, const Vec3& v) {
 
 namespace detail {
 
-double max_corner_deviation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+std::array<double, 4> quad_corner_angles(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3* q[4] = {&a, &b, &c, &d};
-  double worst = 0;
+  std::array<double, 4> out{};
   for (int k = 0; k < 4; ++k) {
     const Vec3& p = *q[k];
-    const double ang = angle_between(*q[(k + 1) % 4] - p, *q[(k + 3) % 4] - p);
-    worst = std::max(worst, std::abs(ang - std::numbers::pi / 2));
+    out[static_cast<std::size_t>(k)] = angle_between(*q[(k + 1) % 4] - p, *q[(k + 3) % 4] - p);
   }
+  return out;
+}
+
+double max_corner_deviation(const std::array<double, 4>& angles) {
+  double worst = 0;
+  for (double ang : angles) worst = std::max(worst, std::abs(ang - std::numbers::pi / 2));
   return worst;
 }
 
@@ -38,15 +43,12 @@ double quad_bend(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int
   return angle_between(n1, n2);
 }
 
-double quad_error(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int diagonal) {
-  const Vec3* q[4] = {&a, &b, &c, &d};
+double quad_error(const std::array<double, 4>& angles, double bend) {
   double corners = 0;
-  for (int k = 0; k < 4; ++k) {
-    const Vec3& p = *q[k];
-    const double dev = angle_between(*q[(k + 1) % 4] - p, *q[(k + 3) % 4] - p) - std::numbers::pi / 2;
+  for (double ang : angles) {
+    const double dev = ang - std::numbers::pi / 2;
     corners += dev * dev;
   }
-  const double bend = quad_bend(a, b, c, d, diagonal);
   return bend * bend + 0.25 * corners;
 }
 
