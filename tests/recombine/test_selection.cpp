@@ -9,6 +9,7 @@
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/recombine/recombine.h"
+#include "hexflow/kernels/recombine/templates.h"
 
 namespace hexflow {
 namespace {
@@ -141,6 +142,75 @@ std::vector<TetMesh> random_inputs() {
   for (auto& p : kuhn.points) p += Vec3(u(rng), u(rng), u(rng));
   out.push_back(std::move(kuhn));
   return out;
+}
+
+// C(H1, H2) spelled out rule by rule over vertex ids, as paper Sec. 3.2.4 states it: the
+// reference for incompatible(), which decides on masks of the shared corners.
+bool incompatible_reference(const Candidate& a, const Candidate& b) {
+  auto has_tet = [](const Candidate& c, TetId t) {
+    return t != kInvalid && std::find(c.tets.begin(), c.tets.begin() + c.num_tets, t) != c.tets.begin() + c.num_tets;
+  };
+  for (int i = 0; i < a.num_tets; ++i)
+    if (has_tet(b, a.tets[static_cast<std::size_t>(i)])) return true;
+  for (TetId s : a.slivers)
+    if (has_tet(b, s)) return true;
+  for (TetId s : b.slivers)
+    if (has_tet(a, s)) return true;
+  auto edge_is_diagonal = [](const Candidate& x, const Candidate& y) {
+    const auto qy = kernels::quad_faces(y.type);
+    for (const auto& e : cell_info(x.type).edges) {
+      const index_t u = x.corners[e[0]], v = x.corners[e[1]];
+      for (std::size_t q = 0; q < qy.size(); ++q)
+        for (int d = 0; d < 2; ++d) {
+          const index_t p = y.corners[qy[q][static_cast<std::size_t>(d)]], r = y.corners[qy[q][static_cast<std::size_t>(d + 2)]];
+          if (((y.diagonals[q] >> d) & 1) && ((u == p && v == r) || (u == r && v == p))) return true;
+        }
+    }
+    return false;
+  };
+  if (edge_is_diagonal(a, b) || edge_is_diagonal(b, a)) return true;
+  for (const auto& fa : kernels::quad_faces(a.type))
+    for (const auto& fb : kernels::quad_faces(b.type)) {
+      std::vector<std::pair<int, int>> shared;  // (place in fa, place in fb)
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+          if (a.corners[fa[static_cast<std::size_t>(i)]] == b.corners[fb[static_cast<std::size_t>(j)]]) shared.emplace_back(i, j);
+      if (shared.size() == 3) return true;
+      if (shared.size() == 2 && ((shared[1].first - shared[0].first) % 2 == 0 || (shared[1].second - shared[0].second) % 2 == 0))
+        return true;
+    }
+  return false;
+}
+
+// Every pair of overlapping candidates of meshes full of conflicts (and with random extra face
+// diagonals: sliver-carrying faces), all cell types mixed.
+TEST(RecombineCompatibility, EqualsTheRuleByRuleReferenceOnAllMeetingPairs) {
+  kernels::RecombineParams p;
+  p.max_angle_deviation_deg = 80;
+  p.min_scaled_jacobian = 0.0;
+  std::mt19937 rng(3);
+  std::size_t pairs = 0, conflicts = 0;
+  for (const TetMesh& mesh : random_inputs()) {
+    auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
+    for (auto& c : cands)
+      for (auto& d : c.diagonals)
+        if (rng() % 8 == 0) d = 3;
+    std::vector<std::vector<std::size_t>> at(mesh.num_vertices());
+    for (std::size_t i = 0; i < cands.size(); ++i)
+      for (int k = 0; k < kernels::num_corners(cands[i].type); ++k) at[cands[i].corners[static_cast<std::size_t>(k)]].push_back(i);
+    for (const auto& list : at)
+      for (std::size_t x : list)
+        for (std::size_t y : list) {
+          if (rng() % 32 != 0) continue;  // a sample: there are 24 M pairs
+          const bool ref = incompatible_reference(cands[x], cands[y]);
+          ASSERT_EQ(incompatible(cands[x], cands[y]), ref) << x << " " << y;
+          ++pairs;
+          conflicts += ref ? 1 : 0;
+        }
+  }
+  EXPECT_GT(pairs, 100000u);
+  EXPECT_GT(conflicts, pairs / 10);
+  EXPECT_LT(conflicts, pairs);
 }
 
 TEST(RecombineSelection, ParallelEqualsSequentialAtAnyThreadCount) {

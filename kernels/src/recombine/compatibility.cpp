@@ -1,5 +1,8 @@
 // C(H1, H2) of paper Sec. 3.2.4: the four incompatibility rules (docs Sec. 9.2).
+// Every rule is decided on the corners the two cells share, found once: the selection calls this
+// for every pair of candidates that meet, millions of times.
 #include <algorithm>
+#include <bit>
 
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
@@ -7,6 +10,42 @@
 namespace hexflow::kernels {
 
 namespace {
+
+// Per cell type, bit masks over corner positions, derived from the cell tables.
+struct CornerTables {
+  std::array<std::uint8_t, 8> edge_nbrs{};                 // corners joined to corner i by an edge
+  int num_quads = 0;
+  std::array<std::uint8_t, 6> quad{};                      // a quad's 4 corners
+  std::array<std::array<std::uint8_t, 2>, 6> diag{};       // its diagonals v0-v2 (bit 0), v1-v3 (bit 1)
+  std::array<std::array<std::int8_t, 8>, 8> diag_of{};     // (i, j) -> 2 q + bit when i-j is a quad diagonal, else -1
+};
+
+CornerTables derive(CellType type) {
+  CornerTables t;
+  for (auto& row : t.diag_of) row.fill(-1);
+  for (const auto& e : cell_info(type).edges) {
+    t.edge_nbrs[e[0]] = static_cast<std::uint8_t>(t.edge_nbrs[e[0]] | (1u << e[1]));
+    t.edge_nbrs[e[1]] = static_cast<std::uint8_t>(t.edge_nbrs[e[1]] | (1u << e[0]));
+  }
+  const auto qf = quad_faces(type);
+  t.num_quads = static_cast<int>(qf.size());
+  for (std::size_t q = 0; q < qf.size(); ++q) {
+    const auto& f = qf[q];
+    t.quad[q] = static_cast<std::uint8_t>((1u << f[0]) | (1u << f[1]) | (1u << f[2]) | (1u << f[3]));
+    t.diag[q] = {static_cast<std::uint8_t>((1u << f[0]) | (1u << f[2])), static_cast<std::uint8_t>((1u << f[1]) | (1u << f[3]))};
+    for (int b = 0; b < 2; ++b) {
+      const auto i = f[static_cast<std::size_t>(b)], j = f[static_cast<std::size_t>(b + 2)];
+      t.diag_of[i][j] = t.diag_of[j][i] = static_cast<std::int8_t>(2 * q + static_cast<std::size_t>(b));
+    }
+  }
+  return t;
+}
+
+const CornerTables& tables(CellType type) {
+  static const std::array<CornerTables, 4> all = {CornerTables{}, derive(CellType::Hex), derive(CellType::Prism),
+                                                  derive(CellType::Pyramid)};
+  return all[static_cast<std::size_t>(type)];
+}
 
 bool has_tet(const Candidate& c, TetId t) {
   return std::binary_search(c.tets.begin(), c.tets.begin() + c.num_tets, t);
@@ -24,55 +63,68 @@ bool share_tet(const Candidate& a, const Candidate& b) {
   return false;
 }
 
-bool same_pair(index_t a, index_t b, index_t c, index_t d) { return (a == c && b == d) || (a == d && b == c); }
-
-// Rule 2: an edge of `a` is one of the face diagonals of `b`.
-bool edge_is_diagonal(const Candidate& a, const Candidate& b) {
-  const auto qb = quad_faces(b.type);
-  for (const auto& e : cell_info(a.type).edges) {
-    const index_t u = a.corners[e[0]], v = a.corners[e[1]];
-    for (std::size_t q = 0; q < qb.size(); ++q) {
-      const auto& f = qb[q];
-      if ((b.diagonals[q] & 1) && same_pair(u, v, b.corners[f[0]], b.corners[f[2]])) return true;
-      if ((b.diagonals[q] & 2) && same_pair(u, v, b.corners[f[1]], b.corners[f[3]])) return true;
-    }
-  }
-  return false;
+// Whether corner pair (i, j) of `c` is one of the face diagonals it carries.
+bool carries_diagonal(const Candidate& c, const CornerTables& t, int i, int j) {
+  const int d = t.diag_of[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+  return d >= 0 && ((c.diagonals[static_cast<std::size_t>(d >> 1)] >> (d & 1)) & 1u);
 }
 
-// Rules 3 and 4: two quads sharing two diagonally opposite vertices, or three vertices.
-bool bad_quad_contact(const Candidate& a, const Candidate& b) {
-  const auto qa = quad_faces(a.type), qb = quad_faces(b.type);
-  for (const auto& fa : qa)
-    for (const auto& fb : qb) {
-      int shared = 0;
-      std::array<int, 2> pa{}, pb{};
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j)
-          if (a.corners[fa[static_cast<std::size_t>(i)]] == b.corners[fb[static_cast<std::size_t>(j)]]) {
-            if (shared < 2) {
-              pa[static_cast<std::size_t>(shared)] = i;
-              pb[static_cast<std::size_t>(shared)] = j;
-            }
-            ++shared;
-          }
-      if (shared == 3) return true;
-      if (shared == 2 && ((pa[1] - pa[0]) % 2 == 0 || (pb[1] - pb[0]) % 2 == 0)) return true;
-    }
-  return false;
+// The positions in `to`'s corners of the corners in `mask` (positions in `from`'s), as a mask.
+std::uint32_t map_mask(std::uint32_t mask, const std::array<std::int8_t, 8>& from_to) {
+  std::uint32_t out = 0;
+  for (; mask != 0; mask &= mask - 1) out |= 1u << from_to[static_cast<std::size_t>(std::countr_zero(mask))];
+  return out;
 }
 
 }  // namespace
 
 bool incompatible(const Candidate& a, const Candidate& b) {
+  const int na = std::min(num_corners(a.type), 8), nb = std::min(num_corners(b.type), 8);  // (min: for the compiler)
+  // The shared corners, as positions in each cell (corner ids within a cell are distinct).
+  std::array<std::int8_t, 8> ab{}, ba{};  // position in the other cell; valid where shared
+  std::uint32_t sa = 0, sb = 0;
+  for (int i = 0; i < na; ++i)
+    for (int j = 0; j < nb; ++j)
+      if (a.corners[static_cast<std::size_t>(i)] == b.corners[static_cast<std::size_t>(j)]) {
+        ab[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(j);
+        ba[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(i);
+        sa |= 1u << i;
+        sb |= 1u << j;
+      }
   // Every rule needs two shared corners at least (a shared tet or sliver four, a diagonal or a
   // quad contact two); most pairs that meet at all meet at one corner only.
-  const int na = num_corners(a.type), nb = num_corners(b.type);
-  int shared = 0;
-  for (int i = 0; i < na; ++i)
-    for (int j = 0; j < nb; ++j) shared += a.corners[static_cast<std::size_t>(i)] == b.corners[static_cast<std::size_t>(j)] ? 1 : 0;
+  const int shared = std::popcount(sa);
   if (shared < 2) return false;
-  return share_tet(a, b) || edge_is_diagonal(a, b) || edge_is_diagonal(b, a) || bad_quad_contact(a, b);
+  if (shared >= 4 && share_tet(a, b)) return true;
+  const CornerTables &ta = tables(a.type), &tb = tables(b.type);
+  // Rule 2: an edge of one cell is a face diagonal of the other; both its ends are shared.
+  for (std::uint32_t m = sa; m != 0; m &= m - 1) {
+    const int i = std::countr_zero(m);
+    for (std::uint32_t n = m & (m - 1); n != 0; n &= n - 1) {
+      const int j = std::countr_zero(n);
+      const int bi = ab[static_cast<std::size_t>(i)], bj = ab[static_cast<std::size_t>(j)];
+      if (((ta.edge_nbrs[static_cast<std::size_t>(i)] >> j) & 1u) && carries_diagonal(b, tb, bi, bj)) return true;
+      if (((tb.edge_nbrs[static_cast<std::size_t>(bi)] >> bj) & 1u) && carries_diagonal(a, ta, i, j)) return true;
+    }
+  }
+  // Rules 3 and 4: two quads sharing two diagonally opposite vertices (of either quad), or three.
+  for (int qa = 0; qa < ta.num_quads; ++qa) {
+    const std::uint32_t in_a = ta.quad[static_cast<std::size_t>(qa)] & sa;  // qa's shared corners
+    if (std::popcount(in_a) < 2) continue;
+    const std::uint32_t in_a_b = map_mask(in_a, ab);  // the same, as positions in b
+    for (int qb = 0; qb < tb.num_quads; ++qb) {
+      const std::uint32_t both_b = tb.quad[static_cast<std::size_t>(qb)] & in_a_b;
+      const int k = std::popcount(both_b);
+      if (k == 3) return true;
+      if (k != 2) continue;
+      const auto& db = tb.diag[static_cast<std::size_t>(qb)];
+      if (both_b == db[0] || both_b == db[1]) return true;
+      const std::uint32_t both_a = map_mask(both_b, ba);
+      const auto& da = ta.diag[static_cast<std::size_t>(qa)];
+      if (both_a == da[0] || both_a == da[1]) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace hexflow::kernels

@@ -63,7 +63,9 @@ bool precedes(const Candidate& a, const Candidate& b);
 std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params);
 
 /// C(H1, H2) of paper Sec. 3.2.4, all four rules (docs Sec. 9.2). Face slivers are optional
-/// members: two candidates sharing only a face sliver stay compatible.
+/// members: two candidates sharing only a face sliver stay compatible. A tet or sliver of a
+/// candidate spans only its corners (true of every match), so a shared tet is only looked for
+/// where four corners are shared.
 bool incompatible(const Candidate& a, const Candidate& b);
 
 /// Algorithm 2, one candidate after the other (the reference). `sorted` must be ordered by
