@@ -62,7 +62,7 @@ struct Run {
   BoundarySurface boundary;                   // dT
   std::unique_ptr<ParamSupport> support;      // edges, triangles, transport
   TetAdjacency tprime_adjacency;
-  std::vector<kernels::Candidate> candidates;
+  kernels::CandidateList candidates;
   std::vector<std::uint8_t> selected;
   std::unique_ptr<kernels::RemeshSupport> remesh_support;  // of dT, built beside FF and PGP
   std::atomic<int> failed_stage{-1};

@@ -88,7 +88,7 @@ RecombineResult assemble_hexdom(const TetMesh& mesh, std::span<const Candidate> 
 
 RecombineResult recombine(const TetMesh& mesh, const RecombineParams& params) {
   const TetAdjacency adj = build_tet_adjacency(mesh);
-  const std::vector<Candidate> cands = match_candidates(mesh, adj, params);
+  const CandidateList cands = match_candidates(mesh, adj, params);
   const std::vector<std::uint8_t> sel = select_parallel(mesh.num_vertices(), cands);
   return assemble_hexdom(mesh, cands, sel);
 }

@@ -455,7 +455,7 @@ bool precedes(const Candidate& a, const Candidate& b) {
   return a.tets < b.tets;
 }
 
-std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params) {
+CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params) {
   HEXFLOW_ASSERT(adj.opposite.size() == 4 * mesh.tets.size());
   const double max_dev = params.max_angle_deviation_deg * std::numbers::pi / 180.0;
   const double cos_bound = std::sin(max_dev) + 1e-9;
@@ -529,7 +529,7 @@ std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency&
                                  if (x.error != y.error) return x.error < y.error;
                                  return x.c->tets < y.c->tets;
                                });
-  std::vector<Candidate> all(keys.size());
+  CandidateList all(keys.size());
   oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, keys.size(), kGrainCheap),
                             [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
                               for (std::size_t i = r.begin(); i != r.end(); ++i) all[i] = *keys[i].c;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hexflow/engine/hexdom_mesh.h"
+#include "hexflow/engine/no_init_allocator.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/engine/tet_mesh.h"
 
@@ -58,9 +59,13 @@ inline int num_quads(CellType type) {
 /// the sorted tet tuple, which makes it strict.
 bool precedes(const Candidate& a, const Candidate& b);
 
+/// The candidates of a mesh: sizing this vector leaves new elements unset (they are filled in
+/// parallel); a Candidate made on its own with `Candidate c;` still gets its default members.
+using CandidateList = std::vector<Candidate, NoInitAllocator<Candidate>>;
+
 /// Every primitive of `mesh`, each once, validated and sorted by precedes(). Deterministic at
 /// any thread count. Precondition: positively oriented tets; `adj` built from `mesh`.
-std::vector<Candidate> match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params);
+CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params);
 
 /// C(H1, H2) of paper Sec. 3.2.4, all four rules (docs Sec. 9.2). Face slivers are optional
 /// members: two candidates sharing only a face sliver stay compatible. A tet or sliver of a
