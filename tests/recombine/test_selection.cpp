@@ -107,19 +107,24 @@ TEST(RecombineCompatibility, Remark3ConfigurationRejectedBySelection) {
   EXPECT_EQ(par, seq);
 }
 
-// Hand-made candidates whose tet ids say nothing about their corners: two far-apart hexes with
-// the same tet ids are compatible (no shared corner), and a candidate without tet ids is legal
-// input too. The parallel selection must agree (and, under TSan, not race on the tet owners).
-TEST(RecombineSelection, TetIdsSharedWithoutCornersDoNotConflict) {
-  std::vector<Candidate> cands = {kUnit, hex({10, 11, 12, 13, 14, 15, 16, 17}, 1000),
-                                  hex({20, 21, 22, 23, 24, 25, 26, 27}, 1000)};
+// Hand-made candidates: a candidate without tet ids is legal input, and one that claims a tet of
+// an accepted cell it meets (sharing the corners, as the selections' precondition asks) is
+// sunk by it. The parallel selection must agree (and, under TSan, not race on the tet owners).
+TEST(RecombineSelection, HandMadeCandidatesWithAndWithoutTetIds) {
+  std::vector<Candidate> cands = {kUnit, hex({10, 11, 12, 13, 14, 15, 16, 17}, 1100),
+                                  hex({20, 21, 22, 23, 24, 25, 26, 27}, 1200)};
   cands[2].error = 1;
   cands[2].tets.fill(kInvalid);
-  cands.push_back(hex({30, 31, 32, 33, 34, 35, 36, 37}, 1002));
+  cands.push_back(hex({30, 31, 32, 33, 34, 35, 36, 37}, 1300));
   cands.back().error = 2;
+  Candidate claims = hex({1, 40, 41, 2, 5, 42, 43, 6}, 1400);  // kUnit's face neighbour ...
+  claims.tets[0] = 1000 + 3;                                    // ... holding one of its tets
+  std::sort(claims.tets.begin(), claims.tets.begin() + 5);
+  claims.error = 3;
+  cands.push_back(claims);
   std::sort(cands.begin(), cands.end(), kernels::precedes);
   const auto seq = kernels::select_sequential(100, cands);
-  EXPECT_EQ(seq, std::vector<std::uint8_t>(cands.size(), 1));
+  EXPECT_EQ(seq, (std::vector<std::uint8_t>{1, 1, 1, 1, 0}));
   for (int threads : {1, 2, 4}) {
     oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     EXPECT_EQ(kernels::select_parallel(100, cands), seq) << threads << " threads";

@@ -18,6 +18,16 @@ namespace {
 
 constexpr std::uint8_t kUndecided = 0, kIn = 1, kOut = 2;
 
+// The first accepted candidates at a vertex, kInvalid-terminated, in one cache line.
+struct alignas(64) AcceptedAt {
+  AcceptedAt() { g.fill(kInvalid); }
+  std::array<index_t, 16> g;
+};
+
+struct TetOwners {
+  index_t core = kInvalid, sliver = kInvalid;
+};
+
 std::span<const index_t> corners_of(const Candidate& c) {
   return {c.corners.data(), static_cast<std::size_t>(num_corners(c.type))};
 }
@@ -64,15 +74,19 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
       [](std::size_t a, std::size_t b) { return std::max(a, b); });
   // The accepted candidates at each vertex: only a committing candidate writes them, at its own
   // vertices, and no other candidate committing in the same round shares a vertex with it (each
-  // won its vertices' reservations), so no other reads or writes those rows then.
+  // won its vertices' reservations), so no other reads or writes those rows then. One cache line
+  // per vertex holds the first 16 (a hex-dominant mesh has 8 cells at most vertices, 14 at the
+  // most seen); the rest go to an overflow list.
+  std::vector<AcceptedAt> accepted_at(num_vertices);
+  std::vector<std::vector<index_t>> overflow(num_vertices);
   // The accepted owner of each tet (as a core tet, as a face sliver): written in the commit pass,
-  // read only in the reservation pass after its barrier. Matched candidates sharing a tet share its
-  // vertices, so one writer per entry and round; hand-made ones may share a tet id without a
-  // vertex, hence relaxed atomics (any accepted value is a valid hint).
-  std::vector<std::vector<index_t>> accepted_at(num_vertices);
-  std::vector<index_t> core_owner(num_tets, kInvalid), sliver_owner(num_tets, kInvalid);
-  auto owner = [](std::vector<index_t>& o, TetId t) { return std::atomic_ref<index_t>(o[t]).load(std::memory_order_relaxed); };
-  auto set_owner = [](std::vector<index_t>& o, TetId t, index_t h) { std::atomic_ref<index_t>(o[t]).store(h, std::memory_order_relaxed); };
+  // read only in the reservation pass after its barrier. Candidates sharing a tet share corners
+  // (the precondition), so one writer per entry and round; relaxed atomics all the same (plain
+  // moves): input breaking the precondition gets a wrong answer, not a data race. Both owners
+  // in one entry: one cache miss per tet.
+  std::vector<TetOwners> owners(num_tets);
+  auto owner = [](index_t& o) { return std::atomic_ref<index_t>(o).load(std::memory_order_relaxed); };
+  auto set_owner = [](index_t& o, index_t h) { std::atomic_ref<index_t>(o).store(h, std::memory_order_relaxed); };
   std::vector<std::uint8_t> state(n, kUndecided);
   auto reserve = std::make_unique<std::atomic<index_t>[]>(num_vertices);
   for (index_t v = 0; v < num_vertices; ++v) reserve[v].store(kInvalid, std::memory_order_relaxed);
@@ -85,38 +99,57 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   // reservation.
   auto sunk_by_owner = [&](index_t h) {
     const Candidate& c = sorted[h];
-    auto sinks = [&](TetId t) {
-      if (t == kInvalid) return false;
-      const index_t g = owner(core_owner, t), gs = owner(sliver_owner, t);
-      return (g != kInvalid && incompatible(c, sorted[g])) || (gs != kInvalid && incompatible(c, sorted[gs]));
-    };
-    for (int i = 0; i < c.num_tets; ++i)
-      if (sinks(c.tets[static_cast<std::size_t>(i)])) return true;
-    for (TetId s : c.slivers)
-      if (sinks(s)) return true;
+    // A core tet of c owned by an accepted cell, as its core tet or its sliver, or a sliver of c
+    // that is an accepted cell's core tet: rule 1, with the two shared corners the precondition
+    // promises (so incompatible() would say yes), without a cache miss on the owner. Two cells
+    // sharing a face sliver may well be compatible: that one needs the full test.
+    for (int i = 0; i < c.num_tets; ++i) {
+      const TetId t = c.tets[static_cast<std::size_t>(i)];
+      if (t != kInvalid && (owner(owners[t].core) != kInvalid || owner(owners[t].sliver) != kInvalid)) return true;
+    }
+    for (TetId s : c.slivers) {
+      if (s == kInvalid) continue;
+      if (owner(owners[s].core) != kInvalid) return true;
+      const index_t gs = owner(owners[s].sliver);
+      if (gs != kInvalid && incompatible(c, sorted[gs])) return true;
+    }
     return false;
   };
   // The full test of Algorithm 2 against the accepted cells at h's corners.
   auto conflicts = [&](index_t h) {
     const Candidate& c = sorted[h];
     const auto cc = corners_of(c);
-    for (std::size_t ci = 0; ci < cc.size(); ++ci)
-      for (index_t g : accepted_at[cc[ci]]) {
-        // A neighbour on several corners of c is tested at the first of them only.
-        const auto gc = corners_of(sorted[g]);
-        bool seen = false;
-        for (std::size_t j = 0; j < ci && !seen; ++j) seen = std::find(gc.begin(), gc.end(), cc[j]) != gc.end();
-        if (!seen && incompatible(c, sorted[g])) return true;
+    auto test = [&](std::size_t ci, index_t g) {
+      // A neighbour on several corners of c is tested at the first of them only.
+      const auto gc = corners_of(sorted[g]);
+      for (std::size_t j = 0; j < ci; ++j)
+        if (std::find(gc.begin(), gc.end(), cc[j]) != gc.end()) return false;
+      return incompatible(c, sorted[g]);
+    };
+    for (std::size_t ci = 0; ci < cc.size(); ++ci) {
+      const AcceptedAt& row = accepted_at[cc[ci]];
+      for (index_t g : row.g) {
+        if (g == kInvalid) break;
+        if (test(ci, g)) return true;
       }
+      if (row.g.back() != kInvalid)
+        for (index_t g : overflow[cc[ci]])
+          if (test(ci, g)) return true;
+    }
     return false;
   };
   auto accept = [&](index_t h) {
     const Candidate& c = sorted[h];
-    for (index_t v : corners_of(c)) accepted_at[v].push_back(h);
+    for (index_t v : corners_of(c)) {
+      auto& row = accepted_at[v].g;
+      const auto free = std::find(row.begin(), row.end(), kInvalid);
+      if (free != row.end()) *free = h;
+      else overflow[v].push_back(h);
+    }
     for (int i = 0; i < c.num_tets; ++i)
-      if (c.tets[static_cast<std::size_t>(i)] != kInvalid) set_owner(core_owner, c.tets[static_cast<std::size_t>(i)], h);
+      if (c.tets[static_cast<std::size_t>(i)] != kInvalid) set_owner(owners[c.tets[static_cast<std::size_t>(i)]].core, h);
     for (TetId s : c.slivers)
-      if (s != kInvalid) set_owner(sliver_owner, s, h);
+      if (s != kInvalid) set_owner(owners[s].sliver, h);
   };
 
   // Windows of the sorted list bound the wasted reservations; every candidate before a window
@@ -128,13 +161,26 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
     live.clear();
     for (std::size_t i = lo; i < hi; ++i) live.push_back(static_cast<index_t>(i));
     while (!live.empty()) {
+      // Reservations: each vertex ends up holding the smallest live candidate at it. Plain
+      // stores first (a locked min per corner was half of this pass), the later candidates
+      // first so that within a task the smallest is left; then the few that were overwritten
+      // by a larger one from another task take the vertex back by an atomic min.
+      oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, live.size()),
+                                [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+                                  for (std::size_t k = r.end(); k-- > r.begin();) {
+                                    const index_t h = live[k];
+                                    if (sunk_by_owner(h)) {
+                                      state[h] = kOut;
+                                      continue;
+                                    }
+                                    for (index_t v : corners_of(sorted[h])) reserve[v].store(h, std::memory_order_relaxed);
+                                  }
+                                });
       oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
         const index_t h = live[k];
-        if (sunk_by_owner(h)) {
-          state[h] = kOut;
-          return;
-        }
-        for (index_t v : corners_of(sorted[h])) atomic_min(reserve[v], h);
+        if (state[h] != kUndecided) return;
+        for (index_t v : corners_of(sorted[h]))
+          if (reserve[v].load(std::memory_order_relaxed) > h) atomic_min(reserve[v], h);
       });
       oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
         const index_t h = live[k];

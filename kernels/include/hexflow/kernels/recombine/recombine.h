@@ -74,14 +74,17 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
 bool incompatible(const Candidate& a, const Candidate& b);
 
 /// Algorithm 2, one candidate after the other (the reference). `sorted` must be ordered by
-/// precedes(); returns one flag per candidate.
+/// precedes(), and candidates that share a tet id (core or face sliver) must share two corners
+/// at least (true of matched ones: a tet's four vertices are corners of every candidate holding
+/// it). Returns one flag per candidate.
 std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<const Candidate> sorted);
 
 /// The same selection computed in parallel with per-vertex reservations (docs Sec. 9.4 variant B):
 /// a candidate is accepted only once every preceding candidate sharing a vertex is decided, and
 /// rejected either then or as soon as an accepted cell owning one of its tets or slivers
 /// conflicts with it (that cell precedes it), so the result equals select_sequential at any
-/// thread count.
+/// thread count. The same precondition: a shared core tet then conflicts without a look at the
+/// owner (rule 1 with the two shared corners that every rule needs).
 std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted);
 
 struct RecombineStats {
