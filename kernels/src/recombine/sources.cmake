@@ -2,6 +2,7 @@
 set(HEXFLOW_RECOMBINE_SOURCES
   src/recombine/templates.cpp
   src/recombine/matcher.cpp
+  src/recombine/morton_copy.cpp
   src/recombine/quality.cpp
   src/recombine/compatibility.cpp
   src/recombine/selection.cpp
