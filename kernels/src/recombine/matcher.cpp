@@ -90,9 +90,11 @@ struct Active {
   // Per root labelling, its walk's tree steps out of the root (the BFS's first, up to 4) as one
   // word to test against RootNeighbours::steps: per root facet f crossed, in bits 16f..16f+15,
   // the bits of that neighbour's corner mask (in the root's numbering) its corners need, plus
-  // kStepValid and, where the tet reached is in a root role (canonical-root test), kStepAbove.
-  // They are tested for all labellings at once before any walk, exactly as the walk tests them.
-  std::vector<std::uint64_t> step_need;
+  // kStepValid and, where the tet reached is in a root role (canonical-root test), kStepAbove;
+  // and per pair of steps whether their apices are one label or two (kApexPair), as injectivity
+  // and the labels reached demand. They are tested for all labellings at once before any walk,
+  // exactly as the walk tests them: a labelling passes iff (steps ^ want) & care is 0.
+  std::vector<std::uint64_t> step_want, step_care;
 };
 
 // The root's four neighbours (across its facets; kInvalid on the border), their apices, and their
@@ -101,8 +103,15 @@ struct Active {
 // labelling of every template starts its walk with these neighbours, and most walks end there:
 // testing those steps' corners for all labellings at once costs a few bit operations.
 // `steps` packs per facet f, in bits 16f..16f+15, that mask, kStepValid when the neighbour exists
-// and kStepAbove when its id is above the root's: a corner mask never sets bits 4a+a (0, 5).
+// and kStepAbove when its id is above the root's, and in the bits left free (a corner mask never
+// sets bits 4a+a: 0, 5, 10, 15) whether two neighbours have the same apex: kApexPair.
 constexpr std::uint64_t kStepValid = 1u << 0, kStepAbove = 1u << 5;
+constexpr std::uint64_t kApexPair(std::size_t f, std::size_t g) {
+  if (g < f) std::swap(f, g);
+  // (f, f+1) in bit 10 of group f, (3, 0) in bit 10 of group 3, (0, 2) and (1, 3) in bit 15.
+  const std::size_t group = g == f + 1 ? f : g == f + 3 ? 3 : f;
+  return std::uint64_t{1} << (16 * group + (g == f + 2 ? 15 : 10));
+}
 struct RootNeighbours {
   std::array<TetId, 4> tet;
   std::array<index_t, 4> apex;
@@ -192,6 +201,9 @@ struct Matcher {
             word |= std::uint64_t{1} << (4 * a + d);
       r.steps |= word << (16 * lf);
     }
+    for (std::size_t f = 0; f < 4; ++f)
+      for (std::size_t g = f + 1; g < 4; ++g)
+        if (r.tet[f] != kInvalid && r.tet[g] != kInvalid && r.apex[f] == r.apex[g]) r.steps |= kApexPair(f, g);
     return r;
   }
 
@@ -208,7 +220,7 @@ struct Matcher {
     HEXFLOW_ASSERT(tp.root_labellings.size() <= 32);
     std::uint32_t pass = 0;
     for (std::size_t li = 0; li < tp.root_labellings.size(); ++li) {
-      const bool ok = (root_mask & act.need[li]) == act.need[li] && (rn.steps & act.step_need[li]) == act.step_need[li];
+      const bool ok = (root_mask & act.need[li]) == act.need[li] && ((rn.steps ^ act.step_want[li]) & act.step_care[li]) == 0;
       pass |= static_cast<std::uint32_t>(ok) << li;
     }
     for (; pass != 0; pass &= pass - 1) {
@@ -393,7 +405,7 @@ std::vector<std::uint16_t> root_corner_needs(const Template& tp) {
   return need;
 }
 
-// Active::step_need of `tp`, whose steps' corners are `plans`.
+// Active::step_want and step_care of `tp`, whose steps' corners are `plans`.
 void root_step_needs(const Template& tp, const std::vector<std::vector<StepCorner>>& plans, Active& act) {
   std::size_t num_root_steps = 0;
   while (num_root_steps < tp.steps.size() && tp.steps[num_root_steps].from == 0 && tp.steps[num_root_steps].tree)
@@ -401,7 +413,8 @@ void root_step_needs(const Template& tp, const std::vector<std::vector<StepCorne
   HEXFLOW_ASSERT(num_root_steps >= 1 && num_root_steps <= 4);
   const LabelTet& r = tp.rep.tets[0];
   for (const LabelTet& perm : tp.root_labellings) {
-    std::uint64_t word = 0;
+    std::uint64_t word = 0, want_pairs = 0, care_pairs = 0;
+    std::array<std::uint8_t, 4> facet{};
     for (std::size_t j = 0; j < num_root_steps; ++j) {
       const WalkStep& st = tp.steps[j];
       const auto opp = static_cast<std::size_t>(std::find(r.begin(), r.end(), st.opposite) - r.begin());
@@ -412,8 +425,17 @@ void root_step_needs(const Template& tp, const std::vector<std::vector<StepCorne
       for (const StepCorner& sc : plans[j])
         if (sc.fourth != kNotInTet) m |= std::uint64_t{1} << (4 * place(sc.c[0]) + place(sc.fourth));
       word |= m << (16 * lf);
+      facet[j] = lf;
+      // The apex reached is a label of no earlier tet but those of earlier root steps (a
+      // neighbour across a facet never holds the root's fourth vertex): one label, one vertex.
+      for (std::size_t k = 0; k < j; ++k) {
+        HEXFLOW_ASSERT(facet[k] != lf);
+        care_pairs |= kApexPair(facet[k], lf);
+        if (tp.steps[k].apex == st.apex) want_pairs |= kApexPair(facet[k], lf);
+      }
     }
-    act.step_need.push_back(word);
+    act.step_want.push_back(word | want_pairs);
+    act.step_care.push_back(word | care_pairs);
   }
 }
 
@@ -478,7 +500,7 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
     if (!on) return;
     const auto& ts = templates(t);
     for (std::size_t i = 0; i < ts.size(); ++i) {
-      Active a{static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), {}};
+      Active a{static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), {}, {}};
       root_step_needs(ts[i], a.step_corners, a);
       active.push_back(std::move(a));
     }
