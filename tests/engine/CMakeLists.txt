@@ -1,4 +1,5 @@
 hexflow_add_test(test_engine
+  test_bits.cpp
   test_geometry.cpp
   test_tet_adjacency.cpp
   test_boundary.cpp

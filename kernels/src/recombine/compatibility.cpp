@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 
+#include "hexflow/engine/bits.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
 
@@ -93,7 +94,7 @@ bool incompatible(const Candidate& a, const Candidate& b) {
       }
   // Every rule needs two shared corners at least (a shared tet or sliver four, a diagonal or a
   // quad contact two); most pairs that meet at all meet at one corner only.
-  const int shared = std::popcount(sa);
+  const int shared = popcount32(sa);
   if (shared < 2) return false;
   if (shared >= 4 && share_tet(a, b)) return true;
   const CornerTables &ta = tables(a.type), &tb = tables(b.type);
@@ -110,11 +111,11 @@ bool incompatible(const Candidate& a, const Candidate& b) {
   // Rules 3 and 4: two quads sharing two diagonally opposite vertices (of either quad), or three.
   for (int qa = 0; qa < ta.num_quads; ++qa) {
     const std::uint32_t in_a = ta.quad[static_cast<std::size_t>(qa)] & sa;  // qa's shared corners
-    if (std::popcount(in_a) < 2) continue;
+    if (popcount32(in_a) < 2) continue;
     const std::uint32_t in_a_b = map_mask(in_a, ab);  // the same, as positions in b
     for (int qb = 0; qb < tb.num_quads; ++qb) {
       const std::uint32_t both_b = tb.quad[static_cast<std::size_t>(qb)] & in_a_b;
-      const int k = std::popcount(both_b);
+      const int k = popcount32(both_b);
       if (k == 3) return true;
       if (k != 2) continue;
       const auto& db = tb.diag[static_cast<std::size_t>(qb)];

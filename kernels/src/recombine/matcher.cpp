@@ -14,6 +14,7 @@
 
 #include "detail/quality.h"
 #include "morton_copy.h"
+#include "hexflow/engine/bits.h"
 #include "hexflow/engine/progress.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
@@ -265,7 +266,7 @@ struct Matcher {
       // Every template arc is a glued facet pair, so H's free facets are exactly the boundary
       // triangles of the reference cell: 12 for the hex, 8 for the prism, 6 for the pyramid.
       const std::uint32_t all = (1u << (4 * n)) - 1;  // n <= 7 tets: 28 bits
-      const int free_facets = std::popcount(all & ~glued);
+      const int free_facets = popcount32(all & ~glued);
       if (free_facets != static_cast<int>(4 * n - 2 * tp.steps.size())) continue;
       Candidate c;
       if (finish(tp, tid, phi, node, nc, c)) out.push_back(c);
