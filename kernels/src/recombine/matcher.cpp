@@ -3,6 +3,7 @@
 // relates: Template::root_labellings), walk the template's arcs through facet
 // adjacency while extending an injective corner map; then validate, merge face slivers, score.
 #include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_sort.h>
 
@@ -513,10 +514,19 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
   const std::size_t chunks = (nt + kMatchGrain - 1) / kMatchGrain;
   std::vector<std::vector<Candidate>> per_chunk(chunks);
   std::vector<std::array<std::size_t, 4>> at(chunks + 1);  // per chunk, then where its keys of each type start
+  // Per thread, reused from chunk to chunk: one root's matches, and the chunk's, which then get
+  // storage of their exact size (grown by doubling, it would touch twice the memory: fresh pages
+  // cost more than the copy).
+  struct Buffers {
+    std::vector<Candidate> root, chunk;
+  };
+  oneapi::tbb::enumerable_thread_specific<Buffers> buffers;
   oneapi::tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ci) {
     progress_tick();  // thread-safe hook: lets a front end show that matching goes on
-    std::vector<Candidate>& out = per_chunk[ci];
-    std::vector<Candidate> local;
+    Buffers& buf = buffers.local();
+    std::vector<Candidate>& out = buf.chunk;
+    std::vector<Candidate>& local = buf.root;
+    out.clear();
     const std::size_t end = std::min(nt, (ci + 1) * kMatchGrain);
     for (std::size_t t = ci * kMatchGrain; t < end; ++t) {
       local.clear();
@@ -528,6 +538,7 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
       for (Candidate& c : local) to_input(c);
       out.insert(out.end(), local.begin(), local.end());
     }
+    per_chunk[ci].assign(out.begin(), out.end());
     for (const Candidate& c : out) ++at[ci + 1][static_cast<std::size_t>(c.type)];
   });
   // No copy of a primitive is left: all its matches start from its canonical root (the smallest
