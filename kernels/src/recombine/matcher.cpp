@@ -82,6 +82,13 @@ struct StepCorner {
   std::uint8_t fourth;
 };
 
+// The template quad face that a final quad face of a match is (the mirror permutes faces), and
+// whether the template's diagonal of it is, in the final face, v0-v2 (0) or v1-v3 (1).
+struct FaceOfTemplate {
+  std::uint8_t quad;
+  std::uint8_t diagonal;
+};
+
 // A template as the matcher runs it: per root labelling the root-corner bits it needs, per step
 // its corners.
 struct Active {
@@ -97,6 +104,8 @@ struct Active {
   // and the labels reached demand. They are tested for all labellings at once before any walk,
   // exactly as the walk tests them: a labelling passes iff (steps ^ want) & care is 0.
   std::vector<std::uint64_t> step_want, step_care;
+  // Per orientation of the match (kept, mirrored) and final quad face: FaceOfTemplate.
+  std::array<std::array<FaceOfTemplate, 6>, 2> faces{};
 };
 
 // The root's four neighbours (across its facets; kInvalid on the border), their apices, and their
@@ -211,7 +220,6 @@ struct Matcher {
 
   void from_root(const Active& act, TetId root, const RootNeighbours& rn, std::vector<Candidate>& out) const {
     const Template& tp = *act.tp;
-    const std::uint8_t tid = act.tid;
     const std::uint16_t root_mask = masks[root];
     const Tet& rt = mesh.tets[root];
     const std::size_t n = tp.rep.tets.size();
@@ -270,12 +278,14 @@ struct Matcher {
       const int free_facets = popcount32(all & ~glued);
       if (free_facets != static_cast<int>(4 * n - 2 * tp.steps.size())) continue;
       Candidate c;
-      if (finish(tp, tid, phi, node, nc, c)) out.push_back(c);
+      if (finish(act, phi, node, nc, c)) out.push_back(c);
     }
   }
 
-  bool finish(const Template& tp, std::uint8_t tid, const std::array<index_t, 8>& phi,
-              const std::array<TetId, 7>& node, int nc, Candidate& c) const {
+  bool finish(const Active& act, const std::array<index_t, 8>& phi, const std::array<TetId, 7>& node, int nc,
+              Candidate& c) const {
+    const Template& tp = *act.tp;
+    const std::uint8_t tid = act.tid;
     const auto& P = mesh.points;
     const std::size_t n = tp.rep.tets.size();
     // Orientation: the regular template tets must all keep, or all flip, their ideal sign.
@@ -289,11 +299,7 @@ struct Matcher {
     }
     const std::uint8_t* mirror = tp.type == CellType::Hex ? kMirrorHex : tp.type == CellType::Prism ? kMirrorPrism : kMirrorPyramid;
     c.corners.fill(kInvalid);
-    std::array<std::uint8_t, 8> label{};  // final corner k = phi[label[k]]
-    for (int k = 0; k < nc; ++k) {
-      label[static_cast<std::size_t>(k)] = sign > 0 ? static_cast<std::uint8_t>(k) : mirror[k];
-      c.corners[static_cast<std::size_t>(k)] = phi[label[static_cast<std::size_t>(k)]];
-    }
+    for (int k = 0; k < nc; ++k) c.corners[static_cast<std::size_t>(k)] = phi[sign > 0 ? k : mirror[k]];  // (Active::faces)
     // With an injective phi the tets' free facets are exactly the cell's boundary triangles; what
     // is left to check is the geometry: the corner order must enclose a positive volume close to
     // the tets' (a folded or badly warped cell fails this, the ideal-sign test above may not).
@@ -326,22 +332,9 @@ struct Matcher {
       for (int k = 0; k < 4; ++k) w[static_cast<std::size_t>(k)] = c.corners[v[static_cast<std::size_t>(k)]];
       const std::array<double, 4> angles = detail::quad_corner_angles(P[w[0]], P[w[1]], P[w[2]], P[w[3]]);
       if (detail::max_corner_deviation(angles) > max_dev) return false;
-      // The template face that this final face is (the mirror permutes faces).
-      std::size_t tq = qf.size();
-      int tdiag = 0;
-      for (std::size_t r = 0; r < qf.size(); ++r) {
-        int hits = 0;
-        for (int k = 0; k < 4; ++k)
-          for (int j = 0; j < 4; ++j) hits += label[v[static_cast<std::size_t>(k)]] == qf[r][static_cast<std::size_t>(j)] ? 1 : 0;
-        if (hits == 4) tq = r;
-      }
-      HEXFLOW_ASSERT(tq < qf.size());
-      {
-        const auto& u = qf[tq];
-        const std::uint8_t d0 = tp.rep.diagonal[tq] == 0 ? u[0] : u[1];
-        // Is the template's diagonal, seen in the final face, v0-v2 or v1-v3?
-        tdiag = (label[v[0]] == d0 || label[v[2]] == d0) ? 0 : 1;
-      }
+      const FaceOfTemplate& ft = act.faces[sign > 0 ? 0 : 1][q];
+      const std::size_t tq = ft.quad;
+      const int tdiag = ft.diagonal;
       // A quad folded along its diagonal by more than the angle threshold is no hex face: this
       // drops the folded 5-tet "hex" around the sliver of a 7-tet decomposition (docs Sec. 8.3).
       const double bend = detail::quad_bend(P[w[0]], P[w[1]], P[w[2]], P[w[3]], tdiag);
@@ -441,6 +434,33 @@ void root_step_needs(const Template& tp, const std::vector<std::vector<StepCorne
   }
 }
 
+// Active::faces of `tp`: final corner k of a match is label k, or mirror[k] when the match
+// is mirrored (finish()).
+std::array<std::array<FaceOfTemplate, 6>, 2> faces_of_template(const Template& tp) {
+  std::array<std::array<FaceOfTemplate, 6>, 2> out{};
+  const std::uint8_t* mirror = tp.type == CellType::Hex ? kMirrorHex : tp.type == CellType::Prism ? kMirrorPrism : kMirrorPyramid;
+  const auto qf = quad_faces(tp.type);
+  for (int side = 0; side < 2; ++side) {
+    auto label = [&](std::uint8_t k) { return side == 0 ? k : mirror[k]; };
+    for (std::size_t q = 0; q < qf.size(); ++q) {
+      const auto& v = qf[q];
+      std::size_t tq = qf.size();
+      for (std::size_t r = 0; r < qf.size(); ++r) {
+        int hits = 0;
+        for (int k = 0; k < 4; ++k)
+          for (int j = 0; j < 4; ++j) hits += label(v[static_cast<std::size_t>(k)]) == qf[r][static_cast<std::size_t>(j)] ? 1 : 0;
+        if (hits == 4) tq = r;
+      }
+      HEXFLOW_ASSERT(tq < qf.size());
+      const auto& u = qf[tq];
+      const std::uint8_t d0 = tp.rep.diagonal[tq] == 0 ? u[0] : u[1];
+      const bool v0v2 = label(v[0]) == d0 || label(v[2]) == d0;
+      out[static_cast<std::size_t>(side)][q] = {static_cast<std::uint8_t>(tq), static_cast<std::uint8_t>(v0v2 ? 0 : 1)};
+    }
+  }
+  return out;
+}
+
 // Per step of `tp`, its corners, with the fourth label where the step's new tet holds the corner.
 std::vector<std::vector<StepCorner>> step_corner_plans(const Template& tp) {
   std::vector<std::vector<StepCorner>> plans(tp.steps.size());
@@ -504,6 +524,7 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
     for (std::size_t i = 0; i < ts.size(); ++i) {
       Active a{static_cast<std::uint8_t>(i), &ts[i], root_corner_needs(ts[i]), step_corner_plans(ts[i]), {}, {}};
       root_step_needs(ts[i], a.step_corners, a);
+      a.faces = faces_of_template(ts[i]);
       active.push_back(std::move(a));
     }
   };
