@@ -78,8 +78,8 @@ bool is_degenerate(const TriSurface& s, const Tri& t) {
   return is_degenerate_triangle(s.points[t[0]], s.points[t[1]], s.points[t[2]]);
 }
 
-// Number of vertices whose incident triangles do not form a single edge-connected fan.
-std::size_t count_nonmanifold_vertices(const TriSurface& s) {
+// Per vertex, whether its incident triangles do not form a single edge-connected fan.
+std::vector<std::uint8_t> nonmanifold_vertices(const TriSurface& s) {
   const std::size_t nv = s.points.size();
   std::vector<index_t> start(nv + 1, 0);
   for (const Tri& t : s.tris)
@@ -90,9 +90,11 @@ std::size_t count_nonmanifold_vertices(const TriSurface& s) {
   for (std::size_t t = 0; t < s.tris.size(); ++t)
     for (index_t v : s.tris[t]) corner[cursor[v]++] = static_cast<index_t>(t);
 
-  return deterministic_sum(nv, std::size_t{0}, [&](std::size_t v) -> std::size_t {
+  std::vector<std::uint8_t> pinched(nv, 0);
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainQuery), [&](const Range& r) {
+   for (std::size_t v = r.begin(); v != r.end(); ++v) {
     const index_t b = start[v], e = start[v + 1];
-    if (e - b <= 1) return 0;
+    if (e - b <= 1) continue;
     // Corners around v are linked when their triangles share an edge (v, w).
     std::vector<std::pair<index_t, index_t>> other;  // (w, local corner)
     for (index_t i = b; i < e; ++i)
@@ -102,9 +104,13 @@ std::size_t count_nonmanifold_vertices(const TriSurface& s) {
     detail::UnionFind uf(e - b);
     for (std::size_t k = 1; k < other.size(); ++k)
       if (other[k].first == other[k - 1].first) uf.unite(other[k].second, other[k - 1].second);
-    return uf.num_sets() > 1;
+    pinched[v] = uf.num_sets() > 1;
+   }
   });
+  return pinched;
 }
+
+std::array<index_t, 2> edge_vertices(std::uint64_t key) { return {detail::edge_key_lo(key), detail::edge_key_hi(key)}; }
 
 }  // namespace
 
@@ -117,21 +123,40 @@ SurfaceCheck check_surface(const TriSurface& s) {
     while (j < he.size() && he[j].key == he[i].key) ++j;
     ++c.num_edges;
     const std::size_t run = j - i;
-    if (run == 1) ++c.border_edges;
-    else if (run > 2) ++c.nonmanifold_edges;
-    else if (he[i].forward == he[i + 1].forward) ++c.misoriented_edges;
+    auto note = [&](std::size_t& count, std::array<index_t, 2>& first) {
+      if (count++ == 0) first = edge_vertices(he[i].key);
+    };
+    if (run == 1) note(c.border_edges, c.first_border_edge);
+    else if (run > 2) note(c.nonmanifold_edges, c.first_nonmanifold_edge);
+    else if (he[i].forward == he[i + 1].forward) note(c.misoriented_edges, c.first_misoriented_edge);
     for (std::size_t k = i + 1; k < j; ++k) components.unite(he[i].tri, he[k].tri);
     i = j;
   }
   c.components = components.num_sets();
-  c.nonmanifold_vertices = count_nonmanifold_vertices(s);
+  const std::vector<std::uint8_t> pinched = nonmanifold_vertices(s);
+  c.nonmanifold_vertices = static_cast<std::size_t>(std::count(pinched.begin(), pinched.end(), std::uint8_t{1}));
+  if (c.nonmanifold_vertices)
+    c.first_nonmanifold_vertex = static_cast<index_t>(std::find(pinched.begin(), pinched.end(), std::uint8_t{1}) - pinched.begin());
 
-  c.degenerate_triangles = deterministic_sum(s.tris.size(), std::size_t{0},
-                                             [&](std::size_t t) -> std::size_t { return is_degenerate(s, s.tris[t]); });
-  std::vector<std::array<index_t, 3>> sorted(s.tris.begin(), s.tris.end());
-  for (auto& t : sorted) std::sort(t.begin(), t.end());
+  std::vector<std::uint8_t> degenerate(s.tris.size());
+  oneapi::tbb::parallel_for(Range(0, s.tris.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) degenerate[t] = is_degenerate(s, s.tris[t]);
+  });
+  c.degenerate_triangles = static_cast<std::size_t>(std::count(degenerate.begin(), degenerate.end(), std::uint8_t{1}));
+  if (c.degenerate_triangles)
+    c.first_degenerate_triangle = static_cast<index_t>(std::find(degenerate.begin(), degenerate.end(), std::uint8_t{1}) - degenerate.begin());
+  // (sorted vertex triple, triangle id): the larger id of each equal pair is a duplicate.
+  std::vector<std::pair<std::array<index_t, 3>, index_t>> sorted(s.tris.size());
+  for (std::size_t t = 0; t < s.tris.size(); ++t) {
+    sorted[t] = {s.tris[t], static_cast<index_t>(t)};
+    std::sort(sorted[t].first.begin(), sorted[t].first.end());
+  }
   oneapi::tbb::parallel_sort(sorted.begin(), sorted.end());
-  for (std::size_t i = 1; i < sorted.size(); ++i) c.duplicate_triangles += sorted[i] == sorted[i - 1];
+  for (std::size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i].first == sorted[i - 1].first) {
+      ++c.duplicate_triangles;
+      c.first_duplicate_triangle = std::min(c.first_duplicate_triangle, sorted[i].second);
+    }
 
   std::vector<std::uint8_t> used(s.points.size(), 0);
   for (const Tri& t : s.tris)
@@ -148,12 +173,19 @@ SurfaceCheck check_surface(const TriSurface& s) {
 
 std::string SurfaceCheck::first_problem() const {
   auto n = [](std::size_t k, const char* what) { return std::to_string(k) + " " + what; };
-  if (border_edges) return n(border_edges, "border edges (the surface is open)");
-  if (nonmanifold_edges) return n(nonmanifold_edges, "non-manifold edges (shared by 3 or more triangles)");
-  if (nonmanifold_vertices) return n(nonmanifold_vertices, "non-manifold vertices (pinched)");
-  if (misoriented_edges) return n(misoriented_edges, "edges where neighbouring triangles disagree on orientation");
-  if (degenerate_triangles) return n(degenerate_triangles, "degenerate (zero-area) triangles");
-  if (duplicate_triangles) return n(duplicate_triangles, "duplicate triangles");
+  auto edge = [](const std::array<index_t, 2>& e) {
+    return ", the first between vertices " + std::to_string(e[0]) + " and " + std::to_string(e[1]) + " (0-based)";
+  };
+  if (border_edges) return n(border_edges, "border edges (the surface is open)") + edge(first_border_edge);
+  if (nonmanifold_edges) return n(nonmanifold_edges, "non-manifold edges (shared by 3 or more triangles)") + edge(first_nonmanifold_edge);
+  if (nonmanifold_vertices)
+    return n(nonmanifold_vertices, "non-manifold vertices (pinched), the first vertex ") + std::to_string(first_nonmanifold_vertex) + " (0-based)";
+  if (misoriented_edges)
+    return n(misoriented_edges, "edges where neighbouring triangles disagree on orientation") + edge(first_misoriented_edge);
+  if (degenerate_triangles)
+    return n(degenerate_triangles, "degenerate (zero-area) triangles, the first triangle ") + std::to_string(first_degenerate_triangle) + " (0-based)";
+  if (duplicate_triangles)
+    return n(duplicate_triangles, "duplicate triangles, the first triangle ") + std::to_string(first_duplicate_triangle) + " (0-based)";
   return {};
 }
 

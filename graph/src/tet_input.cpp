@@ -45,11 +45,14 @@ std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
   // touching along an edge or at a vertex are refused here, before any of them runs.
   const BoundarySurface border = extract_boundary(mesh, adj);
   const SurfaceCheck boundary = check_surface(border.surface);
-  if (!boundary.manifold())
-    throw InputError(file, {},
+  if (!boundary.manifold()) {
+    // Named by a vertex of the file: the first edge, else the first vertex, where parts touch.
+    const index_t v = boundary.nonmanifold_edges ? boundary.first_nonmanifold_edge[0] : boundary.first_nonmanifold_vertex;
+    throw InputError(file, FileLocation::item("vertex", border.volume_vertex[v]),
                      "the boundary is not a manifold surface (" + std::to_string(boundary.nonmanifold_edges) +
                          " edges and " + std::to_string(boundary.nonmanifold_vertices) +
-                         " vertices where parts of the solid touch): separate or merge them");
+                         " vertices where parts of the solid touch, this one the first): separate or merge them");
+  }
   // Parts that overlap or touch without sharing vertices (two components pushed into each
   // other, a face duplicated instead of shared) leave a boundary that crosses itself: no stage
   // can remesh it (TetGen may not even return on it).

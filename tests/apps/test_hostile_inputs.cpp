@@ -142,9 +142,13 @@ TEST_F(HostileInputs, MalformedFilesAreRefusedInOneLine) {
                                           "1 1 0 0\n0 0 1 0\n1 0 1 0\n0 1 1 0\n1 1 1 0\nTetrahedra\n6\n1 8 4 2 0\n"
                                           "1 8 4 3 0\n1 8 3 7 0\n1 8 7 5 0\n1 8 5 6 0\n1 8 6 2 0\nEnd\n"));
   // Two tets touching at one vertex: a non-manifold boundary, refused before the frame field.
-  expect_refused(write_text("touch.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n7\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
-                                          "0 0 1 0\n-1 0 0 0\n0 -1 0 0\n0 0 -1 0\nTetrahedra\n2\n1 2 3 4 0\n"
-                                          "1 6 5 7 0\nEnd\n"));
+  const std::string touch = write_text("touch.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n7\n0 0 0 0\n1 0 0 0\n0 1 0 0\n"
+                                                     "0 0 1 0\n-1 0 0 0\n0 -1 0 0\n0 0 -1 0\nTetrahedra\n2\n1 2 3 4 0\n"
+                                                     "1 6 5 7 0\nEnd\n");
+  expect_refused(touch);
+  // ... naming where: the vertex they share (0-based).
+  const test::CliRun r = test::run_hexflow({"mesh", touch, "-o", path("out.mesh")});
+  EXPECT_NE(r.err.find("vertex 0:"), std::string::npos) << r.err;
   // A tet mesh whose tets are all flat.
   expect_refused(write_text("zero.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n2 0 0 0\n"
                                          "3 0 0 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n"));

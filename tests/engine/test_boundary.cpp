@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/surface_mesh.h"
 
@@ -53,6 +55,14 @@ TEST(SurfaceCheck, DetectsHoles) {
   EXPECT_EQ(c.border_edges, 3u);
   EXPECT_FALSE(c.closed());
   EXPECT_NE(c.first_problem().find("open"), std::string::npos);
+  // The removed triangle's smallest edge, named in the message.
+  const Tri gone = unit_tet_surface().tris.back();
+  std::array<index_t, 3> v = gone;
+  std::sort(v.begin(), v.end());
+  EXPECT_EQ(c.first_border_edge, (std::array<index_t, 2>{v[0], v[1]}));
+  EXPECT_NE(c.first_problem().find("between vertices " + std::to_string(v[0]) + " and " + std::to_string(v[1])),
+            std::string::npos)
+      << c.first_problem();
 }
 
 TEST(SurfaceCheck, DetectsMisorientedTriangle) {
@@ -60,6 +70,7 @@ TEST(SurfaceCheck, DetectsMisorientedTriangle) {
   std::swap(s.tris[3][1], s.tris[3][2]);
   const SurfaceCheck c = check_surface(s);
   EXPECT_EQ(c.misoriented_edges, 3u);
+  EXPECT_NE(c.first_misoriented_edge[0], kInvalid);
   EXPECT_TRUE(c.closed());
   EXPECT_FALSE(c.is_closed_solid_boundary());
 }
@@ -76,6 +87,7 @@ TEST(SurfaceCheck, DetectsNonManifoldEdgeAndVertex) {
     for (index_t& v : t) v = v == 4 ? 0 : v == 7 ? 3 : v;
   const SurfaceCheck c = check_surface(s);
   EXPECT_EQ(c.nonmanifold_edges, 1u);
+  EXPECT_EQ(c.first_nonmanifold_edge, (std::array<index_t, 2>{0, 3}));
   EXPECT_FALSE(c.manifold());
   // Two tets sharing one vertex only: a pinched vertex, every edge manifold.
   TriSurface p = unit_tet_surface();
@@ -86,6 +98,8 @@ TEST(SurfaceCheck, DetectsNonManifoldEdgeAndVertex) {
   const SurfaceCheck cp = check_surface(p);
   EXPECT_EQ(cp.nonmanifold_edges, 0u);
   EXPECT_EQ(cp.nonmanifold_vertices, 1u);
+  EXPECT_EQ(cp.first_nonmanifold_vertex, 0u);
+  EXPECT_NE(cp.first_problem().find("the first vertex 0"), std::string::npos) << cp.first_problem();
   EXPECT_TRUE(cp.closed());
   EXPECT_FALSE(cp.manifold());
 }
@@ -98,6 +112,9 @@ TEST(SurfaceCheck, DegenerateAndDuplicateTriangles) {
   const SurfaceCheck c = check_surface(s);
   EXPECT_EQ(c.degenerate_triangles, 1u);
   EXPECT_EQ(c.duplicate_triangles, 1u);
+  EXPECT_EQ(c.first_degenerate_triangle, 4u);
+  EXPECT_EQ(c.first_duplicate_triangle, 5u);  // the copy of triangle 0 or of one sharing its vertices
+  EXPECT_EQ(check_surface(unit_tet_surface()).first_duplicate_triangle, kInvalid);
 }
 
 TEST(SurfaceCheck, FlipNegatesTheVolume) {

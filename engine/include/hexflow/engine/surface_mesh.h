@@ -1,5 +1,6 @@
 /// TriSurface: a triangle surface as flat arrays, its extraction from a tet mesh, and its checks.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,14 @@ struct SurfaceCheck {
   std::size_t components = 0;            ///< edge-connected triangle components
   double signed_volume = 0;              ///< enclosed volume (meaningful only when closed)
   double area = 0;
+  /// The first of each problem found (smallest edge key, vertex or triangle id), to name a place
+  /// in error messages; kInvalid where there is none.
+  std::array<index_t, 2> first_border_edge{kInvalid, kInvalid};
+  std::array<index_t, 2> first_nonmanifold_edge{kInvalid, kInvalid};
+  std::array<index_t, 2> first_misoriented_edge{kInvalid, kInvalid};
+  index_t first_nonmanifold_vertex = kInvalid;
+  index_t first_degenerate_triangle = kInvalid;
+  index_t first_duplicate_triangle = kInvalid;  ///< the one with the larger id of a duplicated pair
 
   bool closed() const { return border_edges == 0; }
   bool manifold() const { return nonmanifold_edges == 0 && nonmanifold_vertices == 0; }
@@ -48,7 +57,8 @@ struct SurfaceCheck {
   bool is_closed_solid_boundary() const {
     return closed() && manifold() && oriented() && degenerate_triangles == 0 && duplicate_triangles == 0;
   }
-  /// First problem in words ("12 border edges (open surface)"), or "" if none.
+  /// First problem in words, with where it is ("12 border edges (the surface is open), the first
+  /// between vertices 3 and 17"; 0-based ids), or "" if none.
   std::string first_problem() const;
 };
 SurfaceCheck check_surface(const TriSurface& surface);
