@@ -164,7 +164,9 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
       // Reservations: each vertex ends up holding the smallest live candidate at it. Plain
       // stores first (a locked min per corner was half of this pass), the later candidates
       // first so that within a task the smallest is left; then the few that were overwritten
-      // by a larger one from another task take the vertex back by an atomic min.
+      // by a larger one from another task take the vertex back by an atomic min. No reset is
+      // needed between rounds: every vertex read in a round (a corner of a live candidate that
+      // was not sunk) was written in that round's first pass.
       oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, live.size()),
                                 [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
                                   for (std::size_t k = r.end(); k-- > r.begin();) {
@@ -189,9 +191,6 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
           if (reserve[v].load(std::memory_order_relaxed) != h) return;  // an earlier neighbour is undecided
         state[h] = conflicts(h) ? kOut : kIn;
         if (state[h] == kIn) accept(h);
-      });
-      oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
-        for (index_t v : corners_of(sorted[live[k]])) reserve[v].store(kInvalid, std::memory_order_relaxed);
       });
       next.clear();
       for (index_t h : live)
