@@ -506,7 +506,7 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
   const double cos_bound = std::sin(max_dev) + 1e-9;
   // The matching runs on a Morton-numbered copy (1 M tets of TetGen's numbering: 15% faster);
   // its candidates are put back into the caller's numbering before anything compares them.
-  const detail::MortonCopy copy = detail::morton_copy(mesh, adj);
+  detail::MortonCopy copy = detail::morton_copy(mesh, adj);
   Matcher m{copy.mesh, copy.adj, params, max_dev, cos_bound * cos_bound};
   m.masks.resize(copy.mesh.tets.size());
   oneapi::tbb::parallel_for(std::size_t{0}, copy.mesh.tets.size(), [&](std::size_t t) { m.masks[t] = m.tet_corner_mask(copy.mesh.tets[t]); });
@@ -562,6 +562,9 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
     per_chunk[ci].assign(out.begin(), out.end());
     for (const Candidate& c : out) ++at[ci + 1][static_cast<std::size_t>(c.type)];
   });
+  // The copy's memory goes before the sort's (at 10 M tets: ~400 MB of ~6 GB).
+  copy = detail::MortonCopy{};
+  std::vector<std::uint16_t>().swap(m.masks);
   // No copy of a primitive is left: all its matches start from its canonical root (the smallest
   // tet in a root role, the same tets for every labelling, as these differ by the template's
   // automorphisms), and that root's own list was deduplicated above (tested: every template in
