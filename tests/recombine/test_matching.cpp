@@ -111,6 +111,29 @@ TEST(RecombineGrid, KuhnAndAlternatingGrids) {
   expect_all_hexes(datasets::make_structured_grid(4, 4, 4, 1.0, Vec3::Zero(), datasets::CubeSplit::Alternating5), 64);
 }
 
+// Far from unit size (edges of 1e-80, whose fourth powers are no normal doubles, and of 1e60)
+// the matcher's shortcuts must not drop what its final tests accept: the same candidates.
+TEST(RecombineGrid, CandidatesDoNotDependOnTheScale) {
+  test::RandomGridOptions o;
+  o.n = 4;
+  o.seed = 7;
+  o.perturbation = 0.15;
+  const TetMesh unit = test::make_random_decomposition_grid(o);
+  // As sets: scaling rounds the coordinates anew, which may reorder candidates of nearly equal error.
+  auto primitives = [](const TetMesh& m) {
+    std::set<std::pair<CellType, std::array<index_t, 7>>> out;
+    for (const Candidate& c : kernels::match_candidates(m, build_tet_adjacency(m), {})) out.insert({c.type, c.tets});
+    return out;
+  };
+  const auto ref = primitives(unit);
+  ASSERT_GT(ref.size(), 64u);
+  for (double scale : {1e-80, 1e60}) {
+    TetMesh m = unit;
+    for (Vec3& p : m.points) p *= scale;
+    EXPECT_EQ(primitives(m), ref) << scale;
+  }
+}
+
 TEST(RecombineGrid, RandomDecompositionsRecombineToAllHexes) {
   for (std::uint32_t seed = 1; seed <= 4; ++seed) {
     test::RandomGridOptions o;

@@ -83,14 +83,13 @@ bool incompatible(const Candidate& a, const Candidate& b) {
   const int na = std::min(num_corners(a.type), 8), nb = std::min(num_corners(b.type), 8);  // (min: for the compiler)
   // The shared corners, as positions in each cell (corner ids within a cell are distinct).
   std::array<std::int8_t, 8> ab{}, ba{};  // position in the other cell; valid where shared
-  std::uint32_t sa = 0, sb = 0;
+  std::uint32_t sa = 0;  // a's shared corners
   for (int i = 0; i < na; ++i)
     for (int j = 0; j < nb; ++j)
       if (a.corners[static_cast<std::size_t>(i)] == b.corners[static_cast<std::size_t>(j)]) {
         ab[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(j);
         ba[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(i);
         sa |= 1u << i;
-        sb |= 1u << j;
       }
   // Every rule needs two shared corners at least (a shared tet or sliver four, a diagonal or a
   // quad contact two); most pairs that meet at all meet at one corner only.

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <span>
 
@@ -26,7 +27,7 @@ namespace hexflow::kernels {
 
 namespace {
 
-constexpr std::size_t kMatchGrain = 1024;  // tets per chunk; chunk results are merged in chunk order
+constexpr std::size_t kMatchGrain = 1024;  // tets per chunk (the sort makes the result independent of them)
 
 // A reflection of each cell (a symmetry of negative determinant), to turn a mirrored match into
 // a positively oriented corner order.
@@ -110,7 +111,7 @@ struct Active {
 
 // The root's four neighbours (across its facets; kInvalid on the border), their apices, and their
 // corner masks renumbered by the root: across facet lf the neighbour's vertices are the root's
-// with the apex in place lf, so a bit 4a+d of `mask[lf]` speaks of root places a and d. Every
+// with the apex in place lf, so a bit 4a+d of that mask speaks of root places a and d. Every
 // labelling of every template starts its walk with these neighbours, and most walks end there:
 // testing those steps' corners for all labellings at once costs a few bit operations.
 // `steps` packs per facet f, in bits 16f..16f+15, that mask, kStepValid when the neighbour exists
@@ -134,7 +135,8 @@ struct Matcher {
   const TetAdjacency& adj;
   const RecombineParams& params;
   double max_dev;  // radians
-  double cos_bound2;  // (sin(max_dev) plus slack)^2: see corner_plausible
+  double cos_bound;   // sin(max_dev) plus slack: see corner_plausible
+  double cos_bound2;  // its square
   std::vector<std::uint16_t> masks{};  // per tet, tet_corner_mask
 
   // Quad corners whose labels are all known (the root's before the walk, then each step's), against
@@ -143,12 +145,15 @@ struct Matcher {
   // sin(max_dev); the slack keeps this on the safe side of finish()'s acos (it only drops what
   // finish() would reject; the mirror finish() may apply maps quad corners to quad corners).
   bool corner_plausible(index_t a, index_t b, index_t c) const {
-    // Squared, without the square roots: the slack in cos_bound dwarfs the rounding difference.
+    // Squared, without the square roots: the slack in cos_bound dwarfs the rounding difference,
+    // as long as the fourth powers of the edges stay normal doubles (edges above ~1e-77).
     const Vec3& p = mesh.points[a];
     const Vec3 u = mesh.points[b] - p, v = mesh.points[c] - p;
     const double uu = u.squaredNorm(), vv = v.squaredNorm(), uv = u.dot(v);
     if (uu == 0 || vv == 0) return false;  // finish() counts a degenerate corner as the worst
-    return !(uv * uv > cos_bound2 * (uu * vv));
+    const double uuvv = uu * vv;
+    if (!(uuvv >= std::numeric_limits<double>::min())) return !(std::abs(uv) > cos_bound * (std::sqrt(uu) * std::sqrt(vv)));
+    return !(uv * uv > cos_bound2 * uuvv);
   }
   bool corners_plausible(const std::vector<StepCorner>& corners, const std::array<index_t, 8>& phi, TetId b) const {
     if (!(max_dev < std::numbers::pi / 2)) return true;
@@ -507,7 +512,7 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
   // The matching runs on a Morton-numbered copy (1 M tets of TetGen's numbering: 15% faster);
   // its candidates are put back into the caller's numbering before anything compares them.
   detail::MortonCopy copy = detail::morton_copy(mesh, adj);
-  Matcher m{copy.mesh, copy.adj, params, max_dev, cos_bound * cos_bound};
+  Matcher m{copy.mesh, copy.adj, params, max_dev, cos_bound, cos_bound * cos_bound};
   m.masks.resize(copy.mesh.tets.size());
   oneapi::tbb::parallel_for(std::size_t{0}, copy.mesh.tets.size(), [&](std::size_t t) { m.masks[t] = m.tet_corner_mask(copy.mesh.tets[t]); });
   auto to_input = [&](Candidate& c) {

@@ -80,8 +80,8 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   std::vector<AcceptedAt> accepted_at(num_vertices);
   std::vector<std::vector<index_t>> overflow(num_vertices);
   // The accepted owner of each tet (as a core tet, as a face sliver): written in the commit pass,
-  // read only in the reservation pass after its barrier. Candidates sharing a tet share corners
-  // (the precondition), so one writer per entry and round; relaxed atomics all the same (plain
+  // read only in the reservation pass after its barrier. Candidates sharing a tet share its
+  // corners (the precondition), so one writer per entry and round; relaxed atomics all the same (plain
   // moves): input breaking the precondition gets a wrong answer, not a data race. Both owners
   // in one entry: one cache miss per tet.
   std::vector<TetOwners> owners(num_tets);
@@ -100,7 +100,7 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   auto sunk_by_owner = [&](index_t h) {
     const Candidate& c = sorted[h];
     // A core tet of c owned by an accepted cell, as its core tet or its sliver, or a sliver of c
-    // that is an accepted cell's core tet: rule 1, with the two shared corners the precondition
+    // that is an accepted cell's core tet: rule 1, with the four shared corners the precondition
     // promises (so incompatible() would say yes), without a cache miss on the owner. Two cells
     // sharing a face sliver may well be compatible: that one needs the full test.
     for (int i = 0; i < c.num_tets; ++i) {

@@ -68,15 +68,16 @@ using CandidateList = std::vector<Candidate, NoInitAllocator<Candidate>>;
 CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, const RecombineParams& params);
 
 /// C(H1, H2) of paper Sec. 3.2.4, all four rules (docs Sec. 9.2). Face slivers are optional
-/// members: two candidates sharing only a face sliver stay compatible. A tet or sliver of a
-/// candidate spans only its corners (true of every match), so a shared tet is only looked for
-/// where four corners are shared.
+/// members: two candidates sharing only a face sliver stay compatible. A shared tet is only
+/// looked for where four corners are shared (a tet listed by a matched candidate has its four
+/// vertices among the corners: the selections' precondition).
 bool incompatible(const Candidate& a, const Candidate& b);
 
 /// Algorithm 2, one candidate after the other (the reference). `sorted` must be ordered by
-/// precedes(), and candidates that share a tet id (core or face sliver) must share two corners
-/// at least (true of matched ones: a tet's four vertices are corners of every candidate holding
-/// it). Returns one flag per candidate.
+/// precedes(), and a tet id (core or face sliver) listed by two candidates must have its four
+/// vertices among the corners of both (true of matched ones, whose tets span their corners):
+/// then such a pair shares four corners and incompatible() sees the shared tet. Returns one flag
+/// per candidate.
 std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<const Candidate> sorted);
 
 /// The same selection computed in parallel with per-vertex reservations (docs Sec. 9.4 variant B):
@@ -84,7 +85,7 @@ std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<cons
 /// rejected either then or as soon as an accepted cell owning one of its tets or slivers
 /// conflicts with it (that cell precedes it), so the result equals select_sequential at any
 /// thread count. The same precondition: a shared core tet then conflicts without a look at the
-/// owner (rule 1 with the two shared corners that every rule needs).
+/// owner (rule 1, with the four shared corners the precondition gives).
 std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted);
 
 struct RecombineStats {
