@@ -3,6 +3,7 @@
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_reduce.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -17,6 +18,7 @@ namespace hexflow::kernels {
 namespace {
 
 constexpr std::uint8_t kUndecided = 0, kIn = 1, kOut = 2;
+constexpr std::size_t kWindowPerThread = 2048;  // candidates per selection window and thread
 
 // The first accepted candidates at a vertex, kInvalid-terminated, in one cache line.
 struct alignas(64) AcceptedAt {
@@ -154,7 +156,11 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
 
   // Windows of the sorted list bound the wasted reservations; every candidate before a window
   // is decided when it starts, so a win inside the window means all earlier neighbours are done.
-  const std::size_t window = std::max<std::size_t>(4096, n / 64);
+  // Small windows: most candidates are sunk by a cell accepted in an earlier window, without a
+  // reservation, and a round's vertices stay in cache (2.4 M candidates: 37 k per window took
+  // 1.0 s, 4 k 0.55 s). 2 k per thread keeps each round's parallel loops worth their barriers.
+  // (The window changes the work, never the result.)
+  const std::size_t window = kWindowPerThread * static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency());
   std::vector<index_t> live, next;
   for (std::size_t lo = 0; lo < n; lo += window) {
     const std::size_t hi = std::min(n, lo + window);
