@@ -34,6 +34,9 @@ constexpr std::size_t kMatchGrain = 1024;  // tets per chunk (the sort makes the
 constexpr std::uint8_t kMirrorHex[8] = {1, 0, 3, 2, 5, 4, 7, 6};
 constexpr std::uint8_t kMirrorPrism[8] = {0, 2, 1, 3, 5, 4, 6, 7};
 constexpr std::uint8_t kMirrorPyramid[8] = {0, 3, 2, 1, 4, 5, 6, 7};
+const std::uint8_t* mirror_of(CellType type) {
+  return type == CellType::Hex ? kMirrorHex : type == CellType::Prism ? kMirrorPrism : kMirrorPyramid;
+}
 
 // Per corner of a cell (the pyramid's apex excepted: it has four edges), the corner and its three
 // edge neighbours in right-handed order in the ideal cell: the tets whose positive volume makes
@@ -302,7 +305,7 @@ struct Matcher {
       if (s == 0 || (sign != 0 && s != sign)) return false;
       sign = s;
     }
-    const std::uint8_t* mirror = tp.type == CellType::Hex ? kMirrorHex : tp.type == CellType::Prism ? kMirrorPrism : kMirrorPyramid;
+    const std::uint8_t* mirror = mirror_of(tp.type);
     c.corners.fill(kInvalid);
     for (int k = 0; k < nc; ++k) c.corners[static_cast<std::size_t>(k)] = phi[sign > 0 ? k : mirror[k]];  // (Active::faces)
     // With an injective phi the tets' free facets are exactly the cell's boundary triangles; what
@@ -443,7 +446,7 @@ void root_step_needs(const Template& tp, const std::vector<std::vector<StepCorne
 // is mirrored (finish()).
 std::array<std::array<FaceOfTemplate, 6>, 2> faces_of_template(const Template& tp) {
   std::array<std::array<FaceOfTemplate, 6>, 2> out{};
-  const std::uint8_t* mirror = tp.type == CellType::Hex ? kMirrorHex : tp.type == CellType::Prism ? kMirrorPrism : kMirrorPyramid;
+  const std::uint8_t* mirror = mirror_of(tp.type);
   const auto qf = quad_faces(tp.type);
   for (int side = 0; side < 2; ++side) {
     auto label = [&](std::uint8_t k) { return side == 0 ? k : mirror[k]; };
