@@ -11,6 +11,7 @@ add_library(hexflow_kernels
   src/tetgen/tetrahedralize.cpp
   src/sparse/csr_assembly.cpp
   src/sparse/pcg.cpp
+  src/sparse/connection_amg.cpp
   src/sparse/cgls.cpp
   src/frames/cube_rotations.cpp
   src/frames/sh_l4.cpp

@@ -45,4 +45,13 @@ inline void add_curl_tolerance_option(CLI::App& cmd, double& value) {
       ->check(number_in(1e-12, 0.5));
 }
 
+/// --pgp-solver of `mesh` and `points`: sets `multigrid`.
+inline void add_pgp_solver_option(CLI::App& cmd, bool& multigrid) {
+  cmd.add_option_function<std::string>(
+         "--pgp-solver", [&multigrid](const std::string& s) { multigrid = s == "multigrid"; },
+         "Preconditioner of PGP's CG: multigrid (default: aggregation multigrid of the connection "
+         "Laplacian) or jacobi (the diagonal; ~5x the iterations at 1 M tets)")
+      ->check(CLI::IsMember({"multigrid", "jacobi"}));
+}
+
 }  // namespace hexflow::apps

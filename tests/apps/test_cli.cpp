@@ -210,6 +210,15 @@ TEST_F(Cli, PointsOnABoxAreItsLattice) {
   expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--gamma", "-1"}), 2, "gamma");
   expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--curl-tolerance", "0"}), 2, "curl-tolerance");
   expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--curl-tolerance", "nan"}), 2, "curl-tolerance");
+  EXPECT_EQ(j["pgp"]["solver"].get<std::string>(), "multigrid");
+  // The Jacobi-preconditioned PGP gives the same lattice; an unknown solver is a usage error.
+  r = run({"points", box, "-o", path("j.xyz"), "--size", "0.25", "--pgp-solver", "jacobi", "--report", path("j.json")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto jj = nlohmann::json::parse(test::read_file(path("j.json")));
+  EXPECT_EQ(jj["pgp"]["solver"].get<std::string>(), "jacobi");
+  EXPECT_EQ(jj["points"]["count"].get<std::size_t>(), n);
+  EXPECT_EQ(jj["points"]["boundary"].get<std::size_t>(), boundary);
+  expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--pgp-solver", "amg"}), 2, "pgp-solver");
 }
 
 TEST_F(Cli, FramesSizeFieldErrors) {

@@ -1,6 +1,7 @@
 hexflow_add_test(test_kernels
   test_tetrahedralize.cpp
   test_sparse.cpp
+  test_connection_amg.cpp
   test_cgls.cpp
   test_frames_math.cpp
   test_frame_field.cpp

@@ -10,6 +10,7 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/engine/spatial_order.h"
+#include "hexflow/kernels/sparse/connection_amg.h"
 #include "hexflow/kernels/sparse/csr_assembly.h"
 #include "hexflow/kernels/sparse/pcg.h"
 
@@ -65,9 +66,8 @@ std::vector<index_t> vertex_slots(std::span<const Vec3> points) {
 // PGP step on the 1 M-tet engine block from 8.1 to 5.8 s; packing it into 8 bytes and a sign bit
 // gained nothing more. W_qp is built from the same rounded cos and sin as W_pq, so the operator
 // stays exactly symmetric; 1e-7 in the coefficients is far below the error of the g they encode.
-struct Coupling {
-  float w00, w01, w10, w11;
-};
+// Stored as the matrix's block A_pq = -W_pq: the multigrid's finest level reads the same array.
+using Coupling = Block2f;
 
 // (D - W) on the interleaved (a, b) unknowns; locked rows act as the identity.
 class ConnectionLaplacian final : public LinearOperator {
@@ -89,8 +89,8 @@ class ConnectionLaplacian final : public LinearOperator {
           const index_t q = m_.col[k];
           const Coupling& w = w_[k];
           const double a = x[2 * q], b = x[2 * q + 1];
-          ya -= w.w00 * a + w.w01 * b;
-          yb -= w.w10 * a + w.w11 * b;
+          ya += w.a00 * a + w.a01 * b;
+          yb += w.a10 * a + w.a11 * b;
         }
         y[2 * p] = ya;
         y[2 * p + 1] = yb;
@@ -114,8 +114,9 @@ std::vector<Coupling> couplings(const CsrMatrix& m, const EdgeTransport& t) {
       const double theta = kTwoPi * t.gradient[e][static_cast<Eigen::Index>(d)];
       const float s = static_cast<float>(t.rotation[e].sign()[d]);
       // Forward W = [[c, s sn], [-sn, s c]]; the transposed entry holds W^T = [[c, -sn], [s sn, s c]].
+      // Stored negated: A_pq = -W_pq.
       const auto c = static_cast<float>(std::cos(theta)), sn = static_cast<float>(std::sin(theta));
-      w[k] = transposed ? Coupling{c, -sn, s * sn, s * c} : Coupling{c, s * sn, -sn, s * c};
+      w[k] = transposed ? Coupling{-c, sn, -s * sn, -s * c} : Coupling{-c, -s * sn, sn, -s * c};
     }
   });
   return w;
@@ -218,9 +219,9 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
       }
       double ra = 0, rb = 0;
       for (std::size_t k = m.row_ptr[p]; k != m.row_ptr[p + 1]; ++k)
-        if (locked[m.col[k]]) {  // W_pq (1, 0)
-          ra += w[k].w00;
-          rb += w[k].w10;
+        if (locked[m.col[k]]) {  // W_pq (1, 0) = -A_pq (1, 0)
+          ra -= w[k].a00;
+          rb -= w[k].a10;
           w[k] = {};
         }
       rhs[2 * p] = ra;
@@ -235,7 +236,18 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
       if (locked[p]) z[2 * p] = 1;
   });
   const ConnectionLaplacian op(m, w, locked);
-  const PcgResult pcg = solve_pcg(op, inv_diag, rhs, z, {params.tolerance, params.max_iterations});
+  PcgResult pcg;
+  if (params.multigrid) {
+    std::vector<double> deg(n);
+    oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& rr) {
+      for (std::size_t p = rr.begin(); p != rr.end(); ++p) deg[p] = static_cast<double>(m.row_ptr[p + 1] - m.row_ptr[p]);
+    });
+    const ConnectionAmg amg({m.row_ptr, m.col, w, deg, locked});
+    result.multigrid_levels = amg.level_rows();
+    pcg = solve_pcg(op, amg, rhs, z, {params.tolerance, params.max_iterations});
+  } else {
+    pcg = solve_pcg(op, inv_diag, rhs, z, {params.tolerance, params.max_iterations});
+  }
   result.iterations = pcg.iterations;
   result.residual = pcg.relative_residual;
   result.converged = pcg.converged;

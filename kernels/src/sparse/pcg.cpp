@@ -202,6 +202,64 @@ template PcgResult solve_pcg(const LinearOperatorOf<double>&, const Precondition
 template PcgResult solve_pcg(const LinearOperatorOf<float>&, const Preconditioner&, std::span<const double>,
                              std::span<double>, const PcgParams&, PcgWorkspaceOf<float>*);
 
+PcgResult solve_pcg(const LinearOperator& a, const GlobalPreconditioner& m, std::span<const double> b,
+                    std::span<double> x, const PcgParams& params) {
+  const std::size_t n = a.size();
+  HEXFLOW_ASSERT(b.size() == n && x.size() == n);
+  PcgResult result;
+  std::vector<double> r(n), z(n), p(n), q(n);
+  const Chunks ch(n, 1);
+  std::vector<double> part(2 * ch.count, 0.0);
+  // Sums of f(i) over each chunk into part[offset + chunk], then added in chunk order.
+  auto chunk_sum = [&](std::size_t offset, auto&& f) {
+    for_chunks(ch, [&](std::size_t c, std::size_t first, std::size_t last) {
+      double s = 0;
+      for (std::size_t i = first; i < last; ++i) s += f(i);
+      part[offset + c] = s;
+    });
+    return sum_in_order(part.data() + offset, ch.count);
+  };
+
+  a.apply(x, q);
+  const double bnorm = std::sqrt(chunk_sum(0, [&](std::size_t i) {
+    r[i] = b[i] - q[i];
+    return b[i] * b[i];
+  }));
+  if (bnorm == 0) {
+    for_each_index(n, [&](std::size_t i) { x[i] = 0; });
+    result.converged = true;
+    return result;
+  }
+  double rnorm = std::sqrt(chunk_sum(0, [&](std::size_t i) { return r[i] * r[i]; }));
+  m.apply(r, z);
+  double rz = chunk_sum(0, [&](std::size_t i) {
+    p[i] = z[i];
+    return r[i] * z[i];
+  });
+  const double target = params.tolerance * bnorm;
+  int it = 0;
+  while (rnorm > target && it < params.max_iterations) {
+    const double pq = a.apply_dot(p, q);
+    if (!(pq > 0)) break;  // A not positive definite along p (or breakdown): stop, report
+    const double alpha = rz / pq;
+    rnorm = std::sqrt(chunk_sum(0, [&](std::size_t i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+      return r[i] * r[i];
+    }));
+    m.apply(r, z);
+    const double rz_next = chunk_sum(0, [&](std::size_t i) { return r[i] * z[i]; });
+    const double beta = rz_next / rz;
+    rz = rz_next;
+    for_each_index(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
+    if (++it % 16 == 0) progress_tick();
+  }
+  result.iterations = it;
+  result.relative_residual = rnorm / bnorm;
+  result.converged = rnorm <= target;
+  return result;
+}
+
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
                     std::span<double> x, const PcgParams& params, PcgWorkspace* workspace) {
   HEXFLOW_ASSERT(inv_diag.size() == a.size());

@@ -3,7 +3,8 @@
 /// equal z_j[r] (or its conjugate when R_ij maps axis d to -r). Least squares over all edges
 /// is a connection Laplacian D - W in the (a, b) = (Re z, Im z) unknowns; boundary-aligned axes
 /// are locked to z = (L, 0), i.e. u = 0, and eliminated. Assembled with the parallel CSR kernel
-/// and solved with the parallel Jacobi-PCG.
+/// and solved with the parallel PCG, preconditioned by the aggregation multigrid of the
+/// connection Laplacian (sparse/connection_amg.h) or, on request, by its diagonal.
 ///
 /// Derivation of the rows (the corrected paper eq. 5), per edge i < j, axis d, r = perm_d(R_ij),
 /// s = sign_d(R_ij), theta = 2 pi g_ij[d]:
@@ -29,6 +30,8 @@ struct PgpParams {
   double boundary_cos = std::cos(std::numbers::pi / 8);
   double tolerance = 1e-9;  ///< CG relative residual; |z| decays away from the locks, so tight
   int max_iterations = 20000;
+  /// Precondition CG with the aggregation multigrid of the connection Laplacian (else Jacobi).
+  bool multigrid = true;
 };
 
 struct PgpResult {
@@ -37,6 +40,7 @@ struct PgpResult {
   std::size_t locked_unknowns = 0;   ///< (vertex, axis) pairs locked by a boundary normal
   std::size_t component_locks = 0;   ///< extra locks of connected components without any
   std::size_t unreliable_vertices = 0;  ///< an axis with |z| < 1e-3 |z_locked|: u is noise there
+  std::vector<std::size_t> multigrid_levels;  ///< block rows per level (empty: Jacobi)
   int iterations = 0;
   double residual = 0;  ///< CG relative residual
   bool converged = false;

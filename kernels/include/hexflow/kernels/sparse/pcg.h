@@ -37,6 +37,14 @@ class Preconditioner {
   virtual void apply(std::size_t first, std::size_t last, const double* r, double* z) const = 0;
 };
 
+/// z = M^-1 r on the whole vector at once, for a preconditioner that is not block-diagonal (a
+/// multigrid cycle). Must be symmetric positive definite and deterministic.
+class GlobalPreconditioner {
+ public:
+  virtual ~GlobalPreconditioner() = default;
+  virtual void apply(std::span<const double> r, std::span<double> z) const = 0;
+};
+
 /// M = diag(A), given as its inverse.
 class JacobiPreconditioner final : public Preconditioner {
  public:
@@ -111,6 +119,11 @@ extern template PcgResult solve_pcg(const LinearOperatorOf<double>&, const Preco
                                     std::span<double>, const PcgParams&, PcgWorkspaceOf<double>*);
 extern template PcgResult solve_pcg(const LinearOperatorOf<float>&, const Preconditioner&, std::span<const double>,
                                     std::span<double>, const PcgParams&, PcgWorkspaceOf<float>*);
+
+/// The same with a GlobalPreconditioner: z = M^-1 r is stored (one more vector, one more pass
+/// per iteration than the block-diagonal solver), the sums as there.
+PcgResult solve_pcg(const LinearOperator& a, const GlobalPreconditioner& m, std::span<const double> b,
+                    std::span<double> x, const PcgParams& params);
 
 /// The same with the Jacobi preconditioner x -> inv_diag .* x.
 PcgResult solve_pcg(const LinearOperator& a, std::span<const double> inv_diag, std::span<const double> b,
