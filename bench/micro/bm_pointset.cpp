@@ -1,6 +1,6 @@
 // Micro-benchmarks of stage 2 on the cylinder with a real frame field: curl correction, PGP
-// (assembly + Jacobi-PCG), extraction with the spatial-hash dedup, and the dedup alone, by tet
-// count and thread count.
+// (assembly + PCG with the multigrid, and with Jacobi), extraction with the spatial-hash dedup,
+// and the dedup alone, by tet count and thread count.
 #include <benchmark/benchmark.h>
 #include <oneapi/tbb/global_control.h>
 
@@ -53,16 +53,21 @@ void BM_CurlCorrection(benchmark::State& state) {
   state.counters["cg_iterations"] = r.iterations;
 }
 
-void BM_Pgp(benchmark::State& state) {
+void run_pgp(benchmark::State& state, bool multigrid) {
   Case& c = get_case(state.range(0));
   oneapi::tbb::global_control g(oneapi::tbb::global_control::max_allowed_parallelism, state.range(1));
+  kernels::PgpParams params;
+  params.multigrid = multigrid;
   kernels::PgpResult r;
   for (auto _ : state)
-    r = kernels::compute_pgp(c.mesh.points, c.support->edges, c.support->triangles, c.frames(), c.support->transport, {});
+    r = kernels::compute_pgp(c.mesh.points, c.support->edges, c.support->triangles, c.frames(), c.support->transport, params);
   state.SetItemsProcessed(state.iterations() * c.mesh.tets.size());
   state.counters["tets"] = double(c.mesh.tets.size());
   state.counters["cg_iterations"] = r.iterations;
+  state.counters["levels"] = double(r.multigrid_levels.size());
 }
+void BM_Pgp(benchmark::State& state) { run_pgp(state, true); }
+void BM_PgpJacobi(benchmark::State& state) { run_pgp(state, false); }
 
 void BM_Extraction(benchmark::State& state) {
   Case& c = get_case(state.range(0));
@@ -93,6 +98,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_CurlCorrection)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_Pgp)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_PgpJacobi)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_Extraction)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_Dedup)->Apply(sizes);
 }  // namespace

@@ -238,5 +238,22 @@ TEST(ConnectionAmg, FixedRowsAreTheIdentityAndEmptyIsFine) {
   none.apply(nothing, nothing);
 }
 
+// M = -I: CG must stop at once and say it did not converge (PGP then finishes with Jacobi).
+class NegativeIdentity final : public GlobalPreconditioner {
+ public:
+  void apply(std::span<const double> r, std::span<double> z) const override {
+    for (std::size_t i = 0; i < r.size(); ++i) z[i] = -r[i];
+  }
+};
+
+TEST(ConnectionAmg, AnIndefinitePreconditionerStopsTheSolve) {
+  const Problem pb(8, 8, 8, 0.1, 7);
+  std::vector<double> x(2 * pb.n, 0.0);
+  const PcgResult r = solve_pcg(ProblemOperator(pb), NegativeIdentity(), pb.b, x, {1e-10, 100});
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.iterations, 0);
+  for (double v : x) EXPECT_EQ(v, 0);
+}
+
 }  // namespace
 }  // namespace hexflow::kernels

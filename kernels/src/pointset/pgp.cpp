@@ -2,6 +2,8 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -11,7 +13,6 @@
 #include "hexflow/engine/parallel.h"
 #include "hexflow/engine/spatial_order.h"
 #include "hexflow/kernels/sparse/connection_amg.h"
-#include "hexflow/kernels/sparse/csr_assembly.h"
 #include "hexflow/kernels/sparse/pcg.h"
 
 namespace hexflow::kernels {
@@ -20,33 +21,6 @@ namespace {
 
 using Range = oneapi::tbb::blocked_range<std::size_t>;
 constexpr double kTwoPi = 2 * std::numbers::pi;
-
-// The connection pattern: entry (p, q) for p = (i, d), q = (j, r) and its transpose, one per
-// edge and axis. The CSR value is the id of the contribution, 2 (3 e + d) + transposed, so
-// the coefficients can be rebuilt exactly once the kernel has sorted the rows (no (p, q) pair
-// occurs twice: d -> r is a permutation and distinct edges have distinct other ends).
-class ConnectionSource final : public TripletSource {
- public:
-  ConnectionSource(const MeshEdges& e, const EdgeTransport& t, const std::vector<index_t>& slot)
-      : e_(e), t_(t), slot_(slot) {}
-  std::size_t num_items() const override { return e_.edges.size(); }
-  std::size_t count(std::size_t) const override { return 6; }
-  void emit(std::size_t e, std::span<Triplet> out) const override {
-    const index_t i = slot_[e_.edges[e][0]], j = slot_[e_.edges[e][1]];
-    const CubeRotation r = t_.rotation[e];
-    for (unsigned d = 0; d < 3; ++d) {
-      const index_t p = 3 * i + d, q = 3 * j + r.perm()[d];
-      const double id = static_cast<double>(2 * (3 * e + d));
-      out[2 * d] = {p, q, id};
-      out[2 * d + 1] = {q, p, id + 1};
-    }
-  }
-
- private:
-  const MeshEdges& e_;
-  const EdgeTransport& t_;
-  const std::vector<index_t>& slot_;
-};
 
 // The unknowns' vertex order: Morton order of the positions (ties by id). The solver's cost is
 // the neighbour reads of its products; in the mesh's order (TetGen's insertion order) they miss
@@ -104,22 +78,87 @@ class ConnectionLaplacian final : public LinearOperator {
   const std::vector<std::uint8_t>& locked_;
 };
 
-std::vector<Coupling> couplings(const CsrMatrix& m, const EdgeTransport& t) {
-  std::vector<Coupling> w(m.nnz());
-  oneapi::tbb::parallel_for(Range(0, m.nnz(), kGrainCheap), [&](const Range& rr) {
-    for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
-      const auto id = static_cast<std::size_t>(m.val[k]);
-      const std::size_t e = id / 6, d = (id / 2) % 3;
-      const bool transposed = id % 2 == 1;
-      const double theta = kTwoPi * t.gradient[e][static_cast<Eigen::Index>(d)];
-      const float s = static_cast<float>(t.rotation[e].sign()[d]);
-      // Forward W = [[c, s sn], [-sn, s c]]; the transposed entry holds W^T = [[c, -sn], [s sn, s c]].
-      // Stored negated: A_pq = -W_pq.
-      const auto c = static_cast<float>(std::cos(theta)), sn = static_cast<float>(std::sin(theta));
-      w[k] = transposed ? Coupling{-c, sn, -s * sn, -s * c} : Coupling{-c, -s * sn, sn, -s * c};
+// The connection Laplacian's pattern and blocks, built from the edges around each vertex (no
+// triplet sort). Unknown p = 3 slot[v] + d. Edge e = (i, j), i < j, with R = R_e mapping axis d
+// of i to axis perm[d] of j: row (i, d) holds -W_e,d at column (j, perm[d]) and row (j, perm[d])
+// holds -W_e,d^T at column (i, d). A row's neighbours sorted by slot give its columns in
+// increasing order (one column per neighbour vertex).
+struct Connection {
+  CsrMatrix m;  // pattern only (no values)
+  std::vector<Coupling> w;
+};
+
+Connection connection_matrix(const MeshEdges& edges, const EdgeTransport& t, const std::vector<index_t>& slot) {
+  const std::size_t nv = slot.size(), ne = edges.edges.size();
+  // cos and sin of 2 pi g_e[d] in float, once per edge and axis.
+  std::vector<std::array<float, 6>> trig(ne);
+  oneapi::tbb::parallel_for(Range(0, ne, kGrainCheap), [&](const Range& rr) {
+    for (std::size_t e = rr.begin(); e != rr.end(); ++e)
+      for (int d = 0; d < 3; ++d) {
+        const double theta = kTwoPi * t.gradient[e][d];
+        trig[e][2 * d] = static_cast<float>(std::cos(theta));
+        trig[e][2 * d + 1] = static_cast<float>(std::sin(theta));
+      }
+  });
+  std::vector<index_t> vertex_of(nv);
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& rr) {
+    for (std::size_t v = rr.begin(); v != rr.end(); ++v) vertex_of[slot[v]] = static_cast<index_t>(v);
+  });
+  Connection c;
+  c.m.rows = c.m.cols = checked_index(3 * nv, "PGP unknowns");
+  c.m.row_ptr.assign(3 * nv + 1, 0);
+  {
+    std::size_t at = 0;  // per slot: 3 rows of deg entries each
+    for (std::size_t sl = 0; sl < nv; ++sl) {
+      const VertId v = vertex_of[sl];
+      const std::size_t deg = edges.vertex_ptr[v + 1] - edges.vertex_ptr[v];
+      for (std::size_t d = 0; d < 3; ++d) c.m.row_ptr[3 * sl + d] = at + d * deg;
+      at += 3 * deg;
+    }
+    c.m.row_ptr[3 * nv] = at;
+  }
+  c.m.col.resize(c.m.row_ptr[3 * nv]);
+  c.w.resize(c.m.row_ptr[3 * nv]);
+  struct Half {
+    index_t other_slot;
+    EdgeId edge;
+  };
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap / 8), [&](const Range& rr) {
+    std::vector<Half> around;
+    for (std::size_t sl = rr.begin(); sl != rr.end(); ++sl) {
+      const VertId v = vertex_of[sl];
+      around.clear();
+      for (std::size_t k = edges.vertex_ptr[v]; k != edges.vertex_ptr[v + 1]; ++k) {
+        const EdgeId e = edges.vertex_edge[k];
+        around.push_back({slot[edges.other(e, v)], e});
+      }
+      std::sort(around.begin(), around.end(), [](const Half& x, const Half& y) { return x.other_slot < y.other_slot; });
+      for (std::size_t k = 0; k < around.size(); ++k) {
+        const EdgeId e = around[k].edge;
+        const CubeRotation r = t.rotation[e];
+        const std::size_t q = around[k].other_slot;
+        for (unsigned d = 0; d < 3; ++d) {
+          std::size_t row = 0, col = 0, axis = 0;  // axis: the d of (e, d)
+          const bool forward = edges.edges[e][0] == v;
+          if (forward) {
+            axis = d, row = 3 * sl + d, col = 3 * q + r.perm()[d];
+          } else {  // v = j: row (j, d) meets (i, axis) with perm[axis] = d
+            for (unsigned a = 0; a < 3; ++a)
+              if (r.perm()[a] == d) axis = a;
+            row = 3 * sl + d, col = 3 * q + axis;
+          }
+          const float cs = trig[e][2 * axis], sn = trig[e][2 * axis + 1];
+          const auto sg = static_cast<float>(r.sign()[axis]);
+          // W = [[c, s sn], [-sn, s c]] on the forward entry, W^T on the transposed one; stored
+          // negated: A_pq = -W_pq.
+          const std::size_t at = c.m.row_ptr[row] + k;
+          c.m.col[at] = static_cast<index_t>(col);
+          c.w[at] = forward ? Coupling{-cs, -sg * sn, sn, -sg * cs} : Coupling{-cs, sn, -sg * sn, -sg * cs};
+        }
+      }
     }
   });
-  return w;
+  return c;
 }
 
 // Locks (vertex, axis) pairs whose axis follows a boundary face normal.
@@ -195,9 +234,10 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
 
   // Unknown p = 3 slot[v] + d for vertex v and axis d.
   const std::vector<index_t> slot = vertex_slots(points);
-  const CsrMatrix m = assemble_csr(n, n, ConnectionSource(edges, transport, slot));
-  HEXFLOW_ASSERT(m.nnz() == 6 * edges.edges.size());  // no (p, q) pair merged
-  std::vector<Coupling> w = couplings(m, transport);
+  Connection conn = connection_matrix(edges, transport, slot);
+  const CsrMatrix& m = conn.m;
+  std::vector<Coupling>& w = conn.w;
+  HEXFLOW_ASSERT(m.nnz() == 6 * edges.edges.size() && m.rows == n);
   std::vector<std::uint8_t> locked(n, 0);
   {
     const std::vector<std::uint8_t> by_vertex = boundary_locks(points, tris, frames, params.boundary_cos);
@@ -237,6 +277,7 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
   });
   const ConnectionLaplacian op(m, w, locked);
   PcgResult pcg;
+  pcg.converged = false;
   if (params.multigrid) {
     std::vector<double> deg(n);
     oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& rr) {
@@ -245,8 +286,14 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
     const ConnectionAmg amg({m.row_ptr, m.col, w, deg, locked});
     result.multigrid_levels = amg.level_rows();
     pcg = solve_pcg(op, amg, rhs, z, {params.tolerance, params.max_iterations});
-  } else {
-    pcg = solve_pcg(op, inv_diag, rhs, z, {params.tolerance, params.max_iterations});
+  }
+  if (!pcg.converged) {
+    // Jacobi, or Jacobi going on from where the multigrid stopped (a cycle that lost
+    // definiteness to the coarse levels' float rounding: not seen, but not excluded).
+    result.jacobi_fallback = params.multigrid;
+    const int done = pcg.iterations;
+    pcg = solve_pcg(op, inv_diag, rhs, z, {params.tolerance, std::max(1, params.max_iterations - done)});
+    pcg.iterations += done;
   }
   result.iterations = pcg.iterations;
   result.residual = pcg.relative_residual;

@@ -238,7 +238,7 @@ PcgResult solve_pcg(const LinearOperator& a, const GlobalPreconditioner& m, std:
   });
   const double target = params.tolerance * bnorm;
   int it = 0;
-  while (rnorm > target && it < params.max_iterations) {
+  while (rnorm > target && it < params.max_iterations && rz > 0) {  // rz <= 0: M is not definite
     const double pq = a.apply_dot(p, q);
     if (!(pq > 0)) break;  // A not positive definite along p (or breakdown): stop, report
     const double alpha = rz / pq;
@@ -249,6 +249,10 @@ PcgResult solve_pcg(const LinearOperator& a, const GlobalPreconditioner& m, std:
     }));
     m.apply(r, z);
     const double rz_next = chunk_sum(0, [&](std::size_t i) { return r[i] * z[i]; });
+    if (!(rz_next > 0)) {  // M not positive definite along r (or r = 0): stop, report
+      ++it;
+      break;
+    }
     const double beta = rz_next / rz;
     rz = rz_next;
     for_each_index(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });

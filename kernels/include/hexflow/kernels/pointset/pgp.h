@@ -41,6 +41,7 @@ struct PgpResult {
   std::size_t component_locks = 0;   ///< extra locks of connected components without any
   std::size_t unreliable_vertices = 0;  ///< an axis with |z| < 1e-3 |z_locked|: u is noise there
   std::vector<std::size_t> multigrid_levels;  ///< block rows per level (empty: Jacobi)
+  bool jacobi_fallback = false;  ///< the multigrid-preconditioned CG did not converge: Jacobi finished
   int iterations = 0;
   double residual = 0;  ///< CG relative residual
   bool converged = false;
