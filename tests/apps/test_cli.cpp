@@ -211,6 +211,7 @@ TEST_F(Cli, PointsOnABoxAreItsLattice) {
   expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--curl-tolerance", "0"}), 2, "curl-tolerance");
   expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--curl-tolerance", "nan"}), 2, "curl-tolerance");
   EXPECT_EQ(j["pgp"]["solver"].get<std::string>(), "multigrid");
+  EXPECT_FALSE(j["pgp"]["jacobi_fallback"].get<bool>());
   // The Jacobi-preconditioned PGP gives the same lattice; an unknown solver is a usage error.
   r = run({"points", box, "-o", path("j.xyz"), "--size", "0.25", "--pgp-solver", "jacobi", "--report", path("j.json")});
   ASSERT_EQ(r.code, 0) << r.err;

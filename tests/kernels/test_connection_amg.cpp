@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <oneapi/tbb/global_control.h>
 
+#include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <random>
@@ -170,30 +171,58 @@ TEST(ConnectionAmg, SolvesAsEigenInAFractionOfJacobisIterations) {
 
 TEST(ConnectionAmg, IsSymmetricPositiveDefinite) {
   // Frustrated: every edge's rotation is random, so nothing is smooth; the cycle must still be
-  // a symmetric positive definite operator for CG.
-  const Problem pb(14, 12, 10, 3.0, 2);
-  const ConnectionAmg amg(pb.view(), {.coarsest_rows = 20, .sweeps = 2});
+  // a symmetric positive definite operator for CG. M^-1 column by column, on a small problem
+  // with four levels.
+  const Problem pb(8, 7, 6, 3.0, 2);
+  const ConnectionAmg amg(pb.view(), {.coarsest_rows = 10, .sweeps = 2});
   ASSERT_GE(amg.level_rows().size(), 3u);
-  std::mt19937 rng(5);
-  std::normal_distribution<double> g;
-  const std::size_t m = 2 * pb.n;
-  for (int trial = 0; trial < 5; ++trial) {
-    std::vector<double> u(m), v(m), mu(m), mv(m);
-    for (auto& e : u) e = g(rng);
-    for (auto& e : v) e = g(rng);
-    amg.apply(u, mu);
-    amg.apply(v, mv);
-    double umv = 0, vmu = 0, umu = 0, scale = 0;
-    for (std::size_t i = 0; i < m; ++i) umv += u[i] * mv[i], vmu += v[i] * mu[i], umu += u[i] * mu[i], scale += std::abs(u[i] * mv[i]);
-    EXPECT_NEAR(umv, vmu, 1e-12 * scale);
-    EXPECT_GT(umu, 0);
+  const auto m = static_cast<Eigen::Index>(2 * pb.n);
+  Eigen::MatrixXd minv(m, m);
+  std::vector<double> e(static_cast<std::size_t>(m), 0.0), z(static_cast<std::size_t>(m));
+  for (Eigen::Index j = 0; j < m; ++j) {
+    e[static_cast<std::size_t>(j)] = 1;
+    amg.apply(e, z);
+    e[static_cast<std::size_t>(j)] = 0;
+    minv.col(j) = Eigen::Map<const Eigen::VectorXd>(z.data(), m);
   }
+  EXPECT_LT((minv - minv.transpose()).norm(), 1e-13 * minv.norm());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (minv + minv.transpose()));
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 1e-6 * eig.eigenvalues().maxCoeff());
   // And CG converges on it to Eigen's solution.
-  std::vector<double> x(m, 0.0);
+  std::vector<double> x(2 * pb.n, 0.0);
   const PcgResult r = solve_pcg(ProblemOperator(pb), amg, pb.b, x, {1e-11, 2000});
   ASSERT_TRUE(r.converged);
   const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(pb.eigen());
-  const Eigen::VectorXd ref = ldlt.solve(Eigen::Map<const Eigen::VectorXd>(pb.b.data(), static_cast<Eigen::Index>(m)));
+  const Eigen::VectorXd ref = ldlt.solve(Eigen::Map<const Eigen::VectorXd>(pb.b.data(), m));
+  EXPECT_LT(max_abs_diff(x, ref), 1e-8 * ref.cwiseAbs().maxCoeff());
+}
+
+TEST(ConnectionAmg, UncoupledRowsStayOutOfTheHierarchy) {
+  // 3000 extra free rows with no couplings (in PGP: an unknown whose neighbours are all locked):
+  // solved by their diagonal, never aggregated, so the hierarchy and the iterations are those of
+  // the coupled part.
+  const Problem base(24, 20, 18, 0.05, 1);
+  Problem pb = base;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (int k = 0; k < 3000; ++k) {
+    pb.row_ptr.push_back(pb.col.size());
+    pb.diag.push_back(2.5);
+    pb.fixed.push_back(0);
+    pb.b.push_back(unit(rng)), pb.b.push_back(unit(rng));
+  }
+  pb.n += 3000;
+  const ConnectionAmg amg(pb.view()), plain(base.view());
+  EXPECT_EQ(amg.level_rows().size(), plain.level_rows().size());
+  EXPECT_EQ(amg.level_rows().back(), plain.level_rows().back());
+  std::vector<double> x(2 * pb.n, 0.0), x0(2 * base.n, 0.0);
+  const PcgResult r = solve_pcg(ProblemOperator(pb), amg, pb.b, x, {1e-11, 1000});
+  const PcgResult r0 = solve_pcg(ProblemOperator(base), plain, base.b, x0, {1e-11, 1000});
+  ASSERT_TRUE(r.converged);
+  EXPECT_LE(r.iterations, r0.iterations + 2);
+  for (std::size_t p = base.n; p < pb.n; ++p) EXPECT_NEAR(x[2 * p], pb.b[2 * p] / 2.5, 1e-9);
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(pb.eigen());
+  const Eigen::VectorXd ref = ldlt.solve(Eigen::Map<const Eigen::VectorXd>(pb.b.data(), static_cast<Eigen::Index>(pb.b.size())));
   EXPECT_LT(max_abs_diff(x, ref), 1e-8 * ref.cwiseAbs().maxCoeff());
 }
 
@@ -246,7 +275,28 @@ class NegativeIdentity final : public GlobalPreconditioner {
   }
 };
 
+// SPD for the first `good` applications, then -I: a breakdown in the middle of the solve.
+class TurnsIndefinite final : public GlobalPreconditioner {
+ public:
+  explicit TurnsIndefinite(int good) : left_(good) {}
+  void apply(std::span<const double> r, std::span<double> z) const override {
+    const double s = left_-- > 0 ? 1.0 : -1.0;
+    for (std::size_t i = 0; i < r.size(); ++i) z[i] = s * r[i];
+  }
+
+ private:
+  mutable int left_;
+};
+
 TEST(ConnectionAmg, AnIndefinitePreconditionerStopsTheSolve) {
+  {
+    const Problem pb(8, 8, 8, 0.1, 7);
+    std::vector<double> x(2 * pb.n, 0.0);
+    const PcgResult r = solve_pcg(ProblemOperator(pb), TurnsIndefinite(4), pb.b, x, {1e-10, 100});
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.iterations, 4);  // good before the loop and in 3 iterations; -I in the 4th
+    for (double v : x) EXPECT_TRUE(std::isfinite(v));
+  }
   const Problem pb(8, 8, 8, 0.1, 7);
   std::vector<double> x(2 * pb.n, 0.0);
   const PcgResult r = solve_pcg(ProblemOperator(pb), NegativeIdentity(), pb.b, x, {1e-10, 100});

@@ -186,6 +186,7 @@ TEST(Pgp, MultigridAndJacobiGiveTheSameParameterization) {
   ASSERT_TRUE(mg.converged);
   ASSERT_TRUE(jac.converged);
   EXPECT_GE(mg.multigrid_levels.size(), 3u);
+  EXPECT_FALSE(mg.jacobi_fallback);
   EXPECT_TRUE(jac.multigrid_levels.empty());
   EXPECT_LT(mg.iterations, jac.iterations) << mg.iterations << " vs " << jac.iterations;  // 66 vs 372 at 1 M tets
   // Both stop at a relative residual of 1e-11; where the twist makes |z| small (away from the

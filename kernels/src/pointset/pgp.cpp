@@ -277,7 +277,7 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
   });
   const ConnectionLaplacian op(m, w, locked);
   PcgResult pcg;
-  pcg.converged = false;
+  const PcgParams cg{params.tolerance, params.max_iterations};
   if (params.multigrid) {
     std::vector<double> deg(n);
     oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& rr) {
@@ -285,15 +285,17 @@ PgpResult compute_pgp(std::span<const Vec3> points, const MeshEdges& edges, cons
     });
     const ConnectionAmg amg({m.row_ptr, m.col, w, deg, locked});
     result.multigrid_levels = amg.level_rows();
-    pcg = solve_pcg(op, amg, rhs, z, {params.tolerance, params.max_iterations});
-  }
-  if (!pcg.converged) {
-    // Jacobi, or Jacobi going on from where the multigrid stopped (a cycle that lost
-    // definiteness to the coarse levels' float rounding: not seen, but not excluded).
-    result.jacobi_fallback = params.multigrid;
-    const int done = pcg.iterations;
-    pcg = solve_pcg(op, inv_diag, rhs, z, {params.tolerance, std::max(1, params.max_iterations - done)});
-    pcg.iterations += done;
+    pcg = solve_pcg(op, amg, rhs, z, cg);
+    if (!pcg.converged && pcg.iterations < params.max_iterations) {
+      // It broke down (a cycle that lost definiteness to the coarse levels' float rounding: not
+      // seen, but not excluded): Jacobi goes on from where it stopped, with what is left.
+      result.jacobi_fallback = true;
+      const int done = pcg.iterations;
+      pcg = solve_pcg(op, inv_diag, rhs, z, {params.tolerance, params.max_iterations - done});
+      pcg.iterations += done;
+    }
+  } else {
+    pcg = solve_pcg(op, inv_diag, rhs, z, cg);
   }
   result.iterations = pcg.iterations;
   result.residual = pcg.relative_residual;

@@ -68,18 +68,25 @@ double spectral_norm(const Block2d& a) {
 // Aggregates the free rows of a level (serial, in row order, so the result is the same at any
 // thread count): a row whose coupled rows are all still free starts an aggregate with them
 // (phase 1); a row left over joins the aggregate of a coupled phase-1 row (phase 2); what is
-// still left starts aggregates of its own (phase 3). Returns the number of aggregates; agg and
-// transport per row (z_p ~ T_p z_root).
+// still left starts aggregates of its own (phase 3). A row coupled to no free row stays out
+// (kInvalid, like a fixed one): its equation is its diagonal block alone, and as a one-row
+// aggregate it would be carried down every level. Returns the number of aggregates, and the
+// number of rows in them in `members`; agg and transport per row (z_p ~ T_p z_root).
 std::size_t aggregate(std::size_t n, std::span<const std::size_t> row_ptr, std::span<const index_t> col,
                       std::span<const Block2f> off, std::span<const std::uint8_t> fixed,
-                      std::vector<index_t>& agg, std::vector<Block2f>& transport) {
+                      std::vector<index_t>& agg, std::vector<Block2f>& transport, std::size_t& members) {
   agg.assign(n, kInvalid);
   transport.assign(n, Block2f{1, 0, 0, 1});
   std::vector<std::uint8_t> in_phase1(n, 0);
   auto coupled = [&](std::size_t k) {
     return !is_zero(off[k]) && (fixed.empty() || !fixed[col[k]]);
   };
-  auto is_free = [&](std::size_t p) { return fixed.empty() || !fixed[p]; };
+  auto is_free = [&](std::size_t p) {
+    if (!fixed.empty() && fixed[p]) return false;
+    for (std::size_t k = row_ptr[p]; k != row_ptr[p + 1]; ++k)
+      if (coupled(k)) return true;
+    return false;
+  };
   std::size_t count = 0;
   auto start = [&](std::size_t p, bool mark) {
     const auto id = static_cast<index_t>(count++);
@@ -112,6 +119,8 @@ std::size_t aggregate(std::size_t n, std::span<const std::size_t> row_ptr, std::
   }
   for (std::size_t p = 0; p < n; ++p)
     if (is_free(p) && agg[p] == kInvalid) start(p, false);
+  members = 0;
+  for (std::size_t p = 0; p < n; ++p) members += agg[p] != kInvalid;
   return count;
 }
 
@@ -204,9 +213,9 @@ struct ConnectionAmg::Level {
 // The coarsest level: its free rows' matrix factored densely, or, where coarsening stalled
 // above kMaxDenseRows (a graph without edges aggregates nothing), its block diagonal inverted.
 struct ConnectionAmg::Coarsest {
-  static constexpr std::size_t kMaxDenseRows = 1500;
+  static constexpr std::size_t kMaxDenseRows = 600;
   std::vector<index_t> free_rows;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+  Eigen::LLT<Eigen::MatrixXd> llt;
   std::vector<amg_detail::Block2d> inv_diag;  // when not dense
 
   void factor(const ConnectionAmg::Level& l) {
@@ -234,7 +243,12 @@ struct ConnectionAmg::Coarsest {
         dense(r, c) = e.a00, dense(r, c + 1) = e.a01, dense(r + 1, c) = e.a10, dense(r + 1, c + 1) = e.a11;
       }
     }
-    if (m > 0) ldlt.compute(dense);
+    if (m == 0) return;
+    llt.compute(dense);
+    if (llt.info() != Eigen::Success) {  // float rounding cost definiteness: the block diagonal
+      inv_diag.resize(free_rows.size());
+      for (std::size_t i = 0; i < free_rows.size(); ++i) inv_diag[i] = amg_detail::inverse(l.diag_block(free_rows[i]));
+    }
   }
 
   // x = A^-1 b on the free rows (approximately, where not dense), x = b on the fixed ones.
@@ -256,7 +270,7 @@ struct ConnectionAmg::Coarsest {
     for (std::size_t i = 0; i < free_rows.size(); ++i)
       rhs[static_cast<Eigen::Index>(2 * i)] = b[2 * std::size_t{free_rows[i]}],
       rhs[static_cast<Eigen::Index>(2 * i + 1)] = b[2 * std::size_t{free_rows[i]} + 1];
-    const Eigen::VectorXd sol = ldlt.solve(rhs);
+    const Eigen::VectorXd sol = llt.solve(rhs);
     for (std::size_t i = 0; i < free_rows.size(); ++i)
       x[2 * std::size_t{free_rows[i]}] = sol[static_cast<Eigen::Index>(2 * i)],
                            x[2 * std::size_t{free_rows[i]} + 1] = sol[static_cast<Eigen::Index>(2 * i + 1)];
@@ -379,6 +393,7 @@ ConnectionAmg::ConnectionAmg(const ConnectionMatrixView& a, const ConnectionAmgP
     : coarsest_(std::make_unique<Coarsest>()), sweeps_(std::max(1, params.sweeps)) {
   const std::size_t n0 = a.diag.size();
   HEXFLOW_ASSERT(a.row_ptr.size() == n0 + 1 && a.col.size() == a.off.size() && a.fixed.size() == n0);
+  for (std::size_t p = 0; p < n0; ++p) HEXFLOW_ASSERT(a.fixed[p] || a.diag[p] > 0);
   {
     auto fine = std::make_unique<Level>();
     fine->n = n0;
@@ -389,8 +404,9 @@ ConnectionAmg::ConnectionAmg(const ConnectionMatrixView& a, const ConnectionAmgP
   }
   while (levels_.back()->n > params.coarsest_rows) {
     Level& f = *levels_.back();
-    const std::size_t nc = amg_detail::aggregate(f.n, f.row_ptr, f.col, f.off, f.fixed, f.agg, f.transport);
-    if (nc == 0 || 5 * nc > 4 * f.n) break;  // nothing left to coarsen, or hardly coarsening
+    std::size_t members = 0;
+    const std::size_t nc = amg_detail::aggregate(f.n, f.row_ptr, f.col, f.off, f.fixed, f.agg, f.transport, members);
+    if (nc == 0 || 5 * nc > 4 * members) break;  // nothing left to coarsen, or hardly coarsening
     amg_detail::list_members(f, nc);
     auto c = std::make_unique<Level>();
     c->n = nc;
@@ -459,6 +475,7 @@ void ConnectionAmg::cycle(std::size_t l) const {
   const Level& c = *levels_[l + 1];
   oneapi::tbb::parallel_for(amg_detail::Range(0, f.n, kGrainCheap), [&](const amg_detail::Range& rr) {
     for (std::size_t p = rr.begin(); p != rr.end(); ++p) {
+      if (f.agg[p] == kInvalid) continue;  // an uncoupled row: the smoother's alone
       const std::size_t I = f.agg[p];
       const Block2f& t = f.transport[p];
       f.x[2 * p] += t.a00 * c.x[2 * I] + t.a01 * c.x[2 * I + 1];
@@ -485,6 +502,10 @@ void ConnectionAmg::apply(std::span<const double> r, std::span<double> z) const 
     for (std::size_t p = rr.begin(); p != rr.end(); ++p) {
       if (f.is_fixed(p)) {
         z[2 * p] = r[2 * p], z[2 * p + 1] = r[2 * p + 1];
+        continue;
+      }
+      if (f.agg[p] == kInvalid) {  // an uncoupled row: its diagonal solves it
+        z[2 * p] = r[2 * p] / f.scalar_diag[p], z[2 * p + 1] = r[2 * p + 1] / f.scalar_diag[p];
         continue;
       }
       const double s = f.omega / f.scalar_diag[p];

@@ -37,7 +37,8 @@ struct Block2f {
 /// at columns col[k] for row_ptr[p] <= k < row_ptr[p + 1] (columns distinct, the pattern and the
 /// blocks symmetric: the block (q, p) is the transpose of (p, q)). A fixed row is the identity
 /// (its stored blocks are ignored) and the free rows' blocks in fixed columns must be zero: a
-/// Dirichlet unknown eliminated into the right-hand side.
+/// Dirichlet unknown eliminated into the right-hand side. The arrays are not copied: they must
+/// outlive the ConnectionAmg built on them. Free rows need diag[p] > 0.
 struct ConnectionMatrixView {
   std::span<const std::size_t> row_ptr;
   std::span<const index_t> col;
@@ -47,7 +48,7 @@ struct ConnectionMatrixView {
 };
 
 struct ConnectionAmgParams {
-  std::size_t coarsest_rows = 200;  ///< block rows solved densely
+  std::size_t coarsest_rows = 200;  ///< stop coarsening here (solved densely up to 600 free rows)
   int sweeps = 3;                   ///< Jacobi sweeps before and after each coarse correction
   double fine_weight = 2.0 / 3.0;   ///< the finest level's Jacobi weight: S = weight D^-1
 };
