@@ -143,7 +143,7 @@ struct ConnectionAmg::Level {
   std::vector<amg_detail::Block2d> diag;            // the coarser levels
   std::vector<amg_detail::Block2d> smoother;        // the coarser levels: omega D_p^-1
   double omega = 1;
-  // To the next level: coarse row of each row (kInvalid for fixed rows), T_p, and the members of
+  // To the next level: coarse row of each row (kInvalid: fixed or uncoupled), T_p, and the members of
   // each coarse row I in increasing order, members[member_ptr[I] .. member_ptr[I + 1]).
   std::vector<index_t> agg;
   std::vector<Block2f> transport;
@@ -210,8 +210,8 @@ struct ConnectionAmg::Level {
   }
 };
 
-// The coarsest level: its free rows' matrix factored densely, or, where coarsening stalled
-// above kMaxDenseRows (a graph without edges aggregates nothing), its block diagonal inverted.
+// The coarsest level: its free rows' matrix factored densely, or its block diagonal inverted
+// where coarsening stalled above kMaxDenseRows or the dense factor failed (not definite).
 struct ConnectionAmg::Coarsest {
   static constexpr std::size_t kMaxDenseRows = 600;
   std::vector<index_t> free_rows;
@@ -487,7 +487,7 @@ void ConnectionAmg::cycle(std::size_t l) const {
 
 // The finest level is additive: z = S r + P M_1^-1 P^T r with S = omega D^-1. Smoothing it
 // before and after the coarse correction (multiplicatively) would cost two products with the
-// fine matrix per application, each as dear as CG's own, for ~25% fewer iterations.
+// fine matrix per application, each as dear as CG's own, for ~30% fewer iterations.
 void ConnectionAmg::apply(std::span<const double> r, std::span<double> z) const {
   const Level& f = *levels_.front();
   HEXFLOW_ASSERT(r.size() == 2 * f.n && z.size() == 2 * f.n);
