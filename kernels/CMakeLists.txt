@@ -13,6 +13,7 @@ add_library(hexflow_kernels
   src/sparse/pcg.cpp
   src/sparse/connection_amg.cpp
   src/sparse/cgls.cpp
+  src/sparse/cgmn.cpp
   src/frames/cube_rotations.cpp
   src/frames/sh_l4.cpp
   src/frames/boundary_frames.cpp

@@ -22,7 +22,8 @@ struct MeshArgs {
   std::string in, out, report, size_field, dump;
   double size = 0, gamma = 0.35, epsilon = 0.2, curl_tolerance = graph::PointSetOptions{}.curl_tolerance, volume_tolerance = 0.05;
   std::uint64_t max_memory = 0;
-  bool no_curl = false, no_prisms = false, no_pyramids = false, quiet = false, force = false, pgp_multigrid = true;
+  bool no_curl = false, no_prisms = false, no_pyramids = false, quiet = false, force = false, pgp_multigrid = true,
+       curl_cgmn = true;
 };
 
 nlohmann::json options_json(const MeshArgs& a) {
@@ -33,6 +34,7 @@ nlohmann::json options_json(const MeshArgs& a) {
           {"gamma", a.gamma},
           {"curl_correction", !a.no_curl},
           {"curl_tolerance", a.curl_tolerance},
+          {"curl_solver", a.curl_cgmn ? "cgmn" : "cgls"},
           {"pgp_solver", a.pgp_multigrid ? "multigrid" : "jacobi"},
           {"epsilon", a.epsilon},
           {"volume_tolerance", a.volume_tolerance},
@@ -81,6 +83,7 @@ int mesh(const MeshArgs& a, Streams io) {
   o.pointset.curl_correction = !a.no_curl;
   o.pointset.curl_tolerance = a.curl_tolerance;
   o.pointset.pgp.multigrid = a.pgp_multigrid;
+  o.pointset.curl_solver = a.curl_cgmn ? kernels::CurlSolver::Cgmn : kernels::CurlSolver::Cgls;
   o.epsilon = a.epsilon;
   o.check_input_volume_tolerance = a.volume_tolerance;
   o.recombine.prisms = !a.no_prisms;
@@ -122,6 +125,7 @@ Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
       ->check(number_in(0.0, 1e6));
   cmd->add_flag("--no-curl-correction", a->no_curl, "Skip the curl correction");
   add_curl_tolerance_option(*cmd, a->curl_tolerance);
+  add_curl_solver_option(*cmd, a->curl_cgmn);
   add_pgp_solver_option(*cmd, a->pgp_multigrid);
   cmd->add_option("--epsilon", a->epsilon, "Boundary Hausdorff target, x the target size (default 0.2)")
       ->check(number_in(1e-3, 10.0));

@@ -22,7 +22,7 @@ namespace {
 struct PointsArgs {
   std::string in, out, report, size_field;
   double size = 0, gamma = 0.35, curl_tolerance = graph::PointSetOptions{}.curl_tolerance;
-  bool no_curl = false, force = false, pgp_multigrid = true;
+  bool no_curl = false, force = false, pgp_multigrid = true, curl_cgmn = true;
 };
 
 int points(const PointsArgs& a, Streams io) {
@@ -43,6 +43,7 @@ int points(const PointsArgs& a, Streams io) {
   po.curl_correction = !a.no_curl;
   po.curl_tolerance = a.curl_tolerance;
   po.pgp.multigrid = a.pgp_multigrid;
+  po.curl_solver = a.curl_cgmn ? kernels::CurlSolver::Cgmn : kernels::CurlSolver::Cgls;
   po.compare_without_curl = !a.no_curl && !a.report.empty();  // the report gives both counts
   const kernels::FrameInput frames{fs.field.rotation, fs.field.size};
   const graph::PointSetStage ps =
@@ -99,6 +100,7 @@ Action add_points_command(CLI::App& app, CommonOptions& common, Streams io) {
       ->check(number_in(0.0, 1e6));
   cmd->add_flag("--no-curl-correction", a->no_curl, "Skip the curl correction");
   add_curl_tolerance_option(*cmd, a->curl_tolerance);
+  add_curl_solver_option(*cmd, a->curl_cgmn);
   add_pgp_solver_option(*cmd, a->pgp_multigrid);
   cmd->add_option("--report", a->report, "Write counts, residuals and times as JSON");
   cmd->add_flag("--force", a->force, "Overwrite outputs that exist");

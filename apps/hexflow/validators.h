@@ -45,6 +45,15 @@ inline void add_curl_tolerance_option(CLI::App& cmd, double& value) {
       ->check(number_in(1e-12, 0.5));
 }
 
+/// --curl-solver of `mesh` and `points`: sets `cgmn` (false: CGLS).
+inline void add_curl_solver_option(CLI::App& cmd, bool& cgmn) {
+  cmd.add_option_function<std::string>(
+         "--curl-solver", [&cgmn](const std::string& s) { cgmn = s == "cgmn"; },
+         "Curl-correction solver, both for the minimum-norm correction: cgmn (default: CG on symmetric "
+         "Kaczmarz sweeps) or cgls (CG on the normal equations; ~3x the iterations)")
+      ->check(CLI::IsMember({"cgmn", "cgls"}));
+}
+
 /// --pgp-solver of `mesh` and `points`: sets `multigrid`.
 inline void add_pgp_solver_option(CLI::App& cmd, bool& multigrid) {
   cmd.add_option_function<std::string>(

@@ -1,4 +1,5 @@
-// Micro-benchmarks of stage 2 on the cylinder with a real frame field: curl correction, PGP
+// Micro-benchmarks of stage 2 on the cylinder with a real frame field: curl correction (CGMN,
+// and CGLS), PGP
 // (assembly + PCG with the multigrid, and with Jacobi), extraction with the spatial-hash dedup,
 // and the dedup alone, by tet count and thread count.
 #include <benchmark/benchmark.h>
@@ -40,18 +41,23 @@ Case& get_case(std::int64_t tets) {
   return *c;
 }
 
-void BM_CurlCorrection(benchmark::State& state) {
+void run_curl_correction(benchmark::State& state, kernels::CurlSolver solver) {
   Case& c = get_case(state.range(0));
   const auto transport = kernels::compute_edge_transport(c.mesh.points, c.support->edges, c.frames());
   oneapi::tbb::global_control g(oneapi::tbb::global_control::max_allowed_parallelism, state.range(1));
+  kernels::CurlCorrectionParams params;
+  params.solver = solver;
   kernels::CurlCorrectionResult r;
   for (auto _ : state)
     r = kernels::compute_curl_correction(c.mesh.points, c.support->edges, c.support->triangles, c.frames(), transport,
-                                         c.support->ff_singular, {});
+                                         c.support->ff_singular, params);
   state.SetItemsProcessed(state.iterations() * c.mesh.tets.size());
   state.counters["tets"] = double(c.mesh.tets.size());
   state.counters["cg_iterations"] = r.iterations;
+  state.counters["colours"] = double(r.sweep_colours);
 }
+void BM_CurlCorrection(benchmark::State& state) { run_curl_correction(state, kernels::CurlSolver::Cgmn); }
+void BM_CurlCorrectionCgls(benchmark::State& state) { run_curl_correction(state, kernels::CurlSolver::Cgls); }
 
 void run_pgp(benchmark::State& state, bool multigrid) {
   Case& c = get_case(state.range(0));
@@ -97,6 +103,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_CurlCorrection)->Apply(sizes)->Iterations(1);
+BENCHMARK(BM_CurlCorrectionCgls)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_Pgp)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_PgpJacobi)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_Extraction)->Apply(sizes)->Iterations(1);

@@ -62,6 +62,7 @@ void run_curl_step(ParamSupport& s, const kernels::FrameInput& frames, const Poi
   kernels::CurlCorrectionParams p;
   p.gamma = o.curl_correction ? o.gamma : 0.0;
   p.tolerance = o.curl_tolerance;
+  p.solver = o.curl_solver;
   out.curl = kernels::compute_curl_correction(s.mesh.points, s.edges, s.triangles, frames, s.transport, s.ff_singular, p);
   kernels::apply_curl_correction(s.transport, out.curl);
   out.seconds_curl = seconds_since(t0);

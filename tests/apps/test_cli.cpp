@@ -220,6 +220,14 @@ TEST_F(Cli, PointsOnABoxAreItsLattice) {
   EXPECT_EQ(jj["points"]["count"].get<std::size_t>(), n);
   EXPECT_EQ(jj["points"]["boundary"].get<std::size_t>(), boundary);
   expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--pgp-solver", "amg"}), 2, "pgp-solver");
+  // Both curl solvers; on this box the field is closed and neither iterates.
+  EXPECT_EQ(j["curl_correction"]["solver"].get<std::string>(), "cgmn");
+  r = run({"points", box, "-o", path("l.xyz"), "--size", "0.25", "--curl-solver", "cgls", "--report", path("l.json")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto jl = nlohmann::json::parse(test::read_file(path("l.json")));
+  EXPECT_EQ(jl["curl_correction"]["solver"].get<std::string>(), "cgls");
+  EXPECT_EQ(jl["points"]["count"].get<std::size_t>(), n);
+  expect_one_line_error(run({"points", box, "-o", path("q.xyz"), "--curl-solver", "cg"}), 2, "curl-solver");
 }
 
 TEST_F(Cli, FramesSizeFieldErrors) {

@@ -118,6 +118,8 @@ TEST_F(MeshCli, BoxBecomesItsHexLattice) {
   EXPECT_DOUBLE_EQ(j["options"]["epsilon"].get<double>(), 0.2);
   EXPECT_TRUE(j["options"]["curl_correction"].get<bool>());
   EXPECT_DOUBLE_EQ(j["options"]["curl_tolerance"].get<double>(), 5e-4);
+  EXPECT_EQ(j["options"]["curl_solver"].get<std::string>(), "cgmn");
+  EXPECT_EQ(j["point_set"]["curl_correction"]["solver"].get<std::string>(), "cgmn");
   EXPECT_TRUE(j["check"]["ok"].get<bool>());
   EXPECT_EQ(j["check"]["boundary_quads"].get<std::size_t>(), 2u * (8 * 4 + 8 * 4 + 4 * 4));
   EXPECT_EQ(j["point_set"]["points"]["count"].get<std::size_t>(), 225u);

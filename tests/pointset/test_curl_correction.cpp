@@ -1,6 +1,7 @@
 // Curl correction: zero on closed fields, the minimum-norm solution of A(g + c) = 0 against
-// Eigen's complete orthogonal decomposition, and the gamma clamp.
+// Eigen's complete orthogonal decomposition (both solvers), CGMN against CGLS, and the gamma clamp.
 #include <gtest/gtest.h>
+#include <oneapi/tbb/global_control.h>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -20,9 +21,18 @@ struct CurlCase {
   std::vector<std::uint8_t> ff;
 };
 
-// A box grid whose g is perturbed by a smooth deterministic non-gradient field.
-CurlCase noisy_grid() {
-  CurlCase s{Field(datasets::make_structured_grid(3, 2, 2, 1.0), Eigen::Matrix3d::Identity(), 1.0), {}, {}};
+// A box grid whose g is perturbed by a smooth deterministic non-gradient field. Twisted: the
+// frames turn about z along the grid and are relabelled by a cube rotation per vertex, so that
+// the closure rows carry non-identity R_ij (and a few triangles are FF-singular).
+CurlCase noisy_grid(bool twisted = false, int nx = 3, int ny = 2, int nz = 2) {
+  CurlCase s{Field(datasets::make_structured_grid(nx, ny, nz, 1.0), Eigen::Matrix3d::Identity(), 1.0), {}, {}};
+  if (twisted)
+    for (std::size_t v = 0; v < s.f.rotation.size(); ++v) {
+      const Vec3& x = s.f.mesh.points[v];
+      s.f.rotation[v] = rotation_about(Vec3(0, 0, 1), 0.2 * x.z() + 0.05 * x.x()) *
+                        kernels::CubeRotation::from_index(static_cast<int>(v % 24)).matrix();
+      s.f.size[v] = 0.8 + 0.1 * x.y();
+    }
   s.t = kernels::compute_edge_transport(s.f.mesh.points, s.f.edges, s.f.frames());
   for (EdgeId e = 0; e < s.f.edges.num_edges(); ++e) {
     const double k = static_cast<double>(e);
@@ -88,13 +98,22 @@ TEST(CurlCorrection, ClosedFieldNeedsNoCorrection) {
   EXPECT_EQ(r.curl.clamped_edges, 0u);
 }
 
-TEST(CurlCorrection, IsTheMinimumNormSolutionOfTheConstraints) {
-  const CurlCase s = noisy_grid();
+// The tests that hold for either solver.
+class CurlSolvers : public ::testing::TestWithParam<kernels::CurlSolver> {};
+INSTANTIATE_TEST_SUITE_P(CurlCorrection, CurlSolvers,
+                         ::testing::Values(kernels::CurlSolver::Cgmn, kernels::CurlSolver::Cgls),
+                         [](const auto& solver) { return solver.param == kernels::CurlSolver::Cgmn ? "cgmn" : "cgls"; });
+
+TEST_P(CurlSolvers, IsTheMinimumNormSolutionOfTheConstraints) {
+  for (bool twisted : {false, true}) {
+  const CurlCase s = noisy_grid(twisted);
   kernels::CurlCorrectionParams p;
   p.gamma = 1e9;  // no clamp
   p.tolerance = 1e-12;
+  p.solver = GetParam();
   const auto r = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
   ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.solver, GetParam());
   EXPECT_GT(r.curl_before, 0.01);
   EXPECT_LT(r.residual_solved, 1e-9);
   EXPECT_EQ(r.clamped_edges, 0u);
@@ -103,16 +122,18 @@ TEST(CurlCorrection, IsTheMinimumNormSolutionOfTheConstraints) {
   const Eigen::VectorXd g = stacked(s.t.gradient);
   const Eigen::VectorXd ref = -a.completeOrthogonalDecomposition().solve(a * g);  // minimum norm
   const Eigen::VectorXd c = stacked(r.correction);
-  EXPECT_LT((c - ref).norm(), 1e-8 * ref.norm());
-  EXPECT_LT((a * (g + c)).norm(), 1e-8 * (a * g).norm());
+  EXPECT_LT((c - ref).norm(), 1e-8 * ref.norm()) << twisted;
+  EXPECT_LT((a * (g + c)).norm(), 1e-8 * (a * g).norm()) << twisted;
+  }
 }
 
-TEST(CurlCorrection, StopsAtTheRequestedResidual) {
+TEST_P(CurlSolvers, StopsAtTheRequestedResidual) {
   // --curl-tolerance: a looser solve stops earlier, and its residual (recomputed from the
   // solution, rows of unit norm) is within the tolerance asked for.
   const CurlCase s = noisy_grid();
   kernels::CurlCorrectionParams p;
   p.gamma = 1e9;
+  p.solver = GetParam();
   int previous = 0;
   for (double tol : {1e-1, 1e-3, 1e-6}) {
     p.tolerance = tol;
@@ -138,12 +159,13 @@ TEST(CurlCorrection, GammaClampsEachEdge) {
   for (const Vec3& c : off.correction) EXPECT_EQ(c.norm(), 0);
 }
 
-TEST(CurlCorrection, SkipsFrameSingularTriangles) {
+TEST_P(CurlSolvers, SkipsFrameSingularTriangles) {
   CurlCase s = noisy_grid();
   for (std::size_t k = 0; k < s.ff.size(); k += 3) s.ff[k] = 1;  // pretend a third are singular
   kernels::CurlCorrectionParams p;
   p.gamma = 1e9;
   p.tolerance = 1e-12;
+  p.solver = GetParam();
   const auto r = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
   std::size_t regular = 0;
   for (auto x : s.ff) regular += x ? 0 : 1;
@@ -152,6 +174,30 @@ TEST(CurlCorrection, SkipsFrameSingularTriangles) {
   const Eigen::VectorXd g = stacked(s.t.gradient);
   const Eigen::VectorXd ref = -a.completeOrthogonalDecomposition().solve(a * g);
   EXPECT_LT((stacked(r.correction) - ref).norm(), 1e-8 * ref.norm());
+}
+
+TEST(CurlCorrection, CgmnAgreesWithCglsInFewerIterationsAndIdenticalBitsAtAnyThreadCount) {
+  // Big enough for many sweep blocks in several colours.
+  const CurlCase s = noisy_grid(true, 12, 10, 9);
+  kernels::CurlCorrectionParams p;
+  p.gamma = 1e9;
+  p.tolerance = 1e-9;
+  auto solve = [&](kernels::CurlSolver solver, int threads) {
+    const oneapi::tbb::global_control limit(oneapi::tbb::global_control::max_allowed_parallelism, threads);
+    p.solver = solver;
+    return kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+  };
+  const auto mn = solve(kernels::CurlSolver::Cgmn, 2), ls = solve(kernels::CurlSolver::Cgls, 2);
+  ASSERT_TRUE(mn.converged);
+  ASSERT_TRUE(ls.converged);
+  EXPECT_GT(mn.sweep_colours, 1u);
+  EXPECT_EQ(ls.sweep_colours, 0u);
+  EXPECT_LT(mn.iterations, ls.iterations / 2) << mn.iterations << " vs " << ls.iterations;
+  const Eigen::VectorXd cm = stacked(mn.correction), cl = stacked(ls.correction);
+  EXPECT_LT((cm - cl).norm(), 1e-6 * cl.norm());
+  const auto one = solve(kernels::CurlSolver::Cgmn, 1);
+  EXPECT_EQ(one.iterations, mn.iterations);
+  for (std::size_t e = 0; e < mn.correction.size(); ++e) ASSERT_EQ(one.correction[e], mn.correction[e]) << e;
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ struct PointSetOptions {
   bool curl_correction = true;  ///< --no-curl-correction
   /// --curl-tolerance: relative residual of the curl-correction solve (kernels::CurlCorrectionParams).
   double curl_tolerance = kernels::CurlCorrectionParams{}.tolerance;
+  kernels::CurlSolver curl_solver = kernels::CurlSolver::Cgmn;  ///< --curl-solver
   kernels::PgpParams pgp;
   kernels::ExtractionParams extraction;
   /// Also solve PGP on the uncorrected g, to report the PGP-singular tets without correction

@@ -2,10 +2,10 @@
 /// that make g + c closed around every FF-regular triangle and tangent to the boundary, then
 /// clamped to at most gamma |g_ij| per edge.
 ///
-/// Solved by CGLS (conjugate gradients on A^T A c = -A^T A g from c = 0, which stays in the
-/// range of A^T and so converges to the minimum-norm solution), on a matrix-free operator (A's
-/// closure rows are signed permutations, so only the triangle list and the per-edge incidences
-/// are stored), with the rows scaled to unit norm. A has dependent rows (the four closure rows
+/// Solved from c = 0 by CGMN (CG on symmetric Kaczmarz sweeps) or CGLS (CG on A^T A c = -A^T A g):
+/// both keep c in the range of A^T and so converge to the minimum-norm solution. A is matrix-free
+/// (its closure rows are signed permutations, so only the triangle list, the per-edge incidences
+/// and the sweep's colour blocks are stored), with the rows scaled to unit norm. A has dependent rows (the four closure rows
 /// of a tet sum to zero) but A g lies in its range, so the system is consistent.
 #pragma once
 #include <cstddef>
@@ -17,6 +17,11 @@
 
 namespace hexflow::kernels {
 
+/// CGMN: CG on symmetric Kaczmarz sweeps of the constraints (kernels/sparse/cgmn.h); CGLS: CG
+/// on the normal equations (kernels/sparse/cgls.h). Both give the minimum-norm solution; CGMN
+/// in about a third of the iterations at the same cost per iteration.
+enum class CurlSolver { Cgmn, Cgls };
+
 struct CurlCorrectionParams {
   double gamma = 0.35;       ///< max |c_ij| / |g_ij|; 0 turns the correction off
   /// Relative residual at which the solve stops (CurlCorrectionResult::residual_solved).
@@ -27,6 +32,8 @@ struct CurlCorrectionParams {
   /// within 0.3% of each other on fandisk and the bracket).
   double tolerance = kDefaultTolerance;
   static constexpr double kDefaultTolerance = 5e-4;
+  CurlSolver solver = CurlSolver::Cgmn;
+  double omega = 1.0;  ///< CGMN's sweep relaxation, in (0, 2)
   int max_iterations = 1000;  ///< the clamp makes a longer solve moot; `converged` says if it stopped early
   /// A boundary face constrains the frame axis within acos(aligned_cos) of its normal.
   double aligned_cos = 0.9238795325112867;  // cos(pi/8), as the PGP locks
@@ -44,6 +51,8 @@ struct CurlCorrectionResult {
   double residual_clamped = 0;    ///< the same after the clamp
   int iterations = 0;
   bool converged = false;
+  CurlSolver solver = CurlSolver::Cgmn;  ///< the one that ran (CGLS if CGMN's colouring failed)
+  std::size_t sweep_colours = 0;          ///< colours of CGMN's sweep blocks (0: CGLS ran)
 };
 
 /// `ff_singular` flags the triangles excluded from the closure rows (ff_singular_triangles).
