@@ -93,7 +93,10 @@ class ConstraintMatrix {
     boundary_.resize(boundary.size());
     for (std::size_t b = 0; b < boundary.size(); ++b)
       boundary_[b] = {static_cast<EdgeId>(col_of_edge_[boundary[b].edge]), boundary[b].axis};
-    build_incidence();
+    // In column order: the sweeps and sums over them then read x in order (in the mesh's edge
+    // order they missed the cache: an eighth of a sweep's time for a twentieth of its rows).
+    std::sort(boundary_.begin(), boundary_.end(),
+              [](const BoundaryRow& l, const BoundaryRow& r) { return l.edge != r.edge ? l.edge < r.edge : l.axis < r.axis; });
   }
 
   std::size_t rows() const { return 3 * num_tris_ + boundary_.size(); }
@@ -117,9 +120,10 @@ class ConstraintMatrix {
   }
 
   // out = (W^1/2 A)^T y for the column blocks [first, last): a gather per block over its
-  // incidences, in a fixed order (deterministic), summed in double.
+  // incidences (build_incidence first), in a fixed order (deterministic), summed in double.
   template <class T>
   void apply_scaled_transpose(std::size_t first, std::size_t last, std::span<const T> y, double* out) const {
+    HEXFLOW_ASSERT(ptr_.size() == num_edges_ + 1);
     const auto& ops = transpose_ops();
     for (std::size_t e = first; e != last; ++e) {
       double acc[3] = {0, 0, 0};
@@ -165,6 +169,8 @@ class ConstraintMatrix {
     return true;
   }
   std::size_t colours() const { return colour_ptr_.empty() ? 0 : colour_ptr_.size() - 1; }
+  // Makes apply_scaled_transpose usable (CGLS).
+  void prepare_transpose() { build_incidence(); }
 
   // One relaxed Kaczmarz sweep over the rows of W^1/2 A x = b (b empty: 0). Forward: the
   // colours in order, in each block its triangles in order, then the boundary rows; backward
@@ -301,7 +307,8 @@ class ConstraintMatrix {
   }
 
   // Incidences (column, entry) sorted by column then entry; entry = 3 k + role for closure rows
-  // (role 0: ij, 1: jk, 2: ik) and closure_rows() + b for boundary row b.
+  // (role 0: ij, 1: jk, 2: ik) and closure_rows() + b for boundary row b. Only the products by
+  // A^T need them (CGLS), not the sweeps (a sort of 7 M pairs at 1 M tets saved).
   void build_incidence() {
     const std::size_t nc = closure_rows();
     std::vector<std::uint64_t> pairs(nc + boundary_.size());

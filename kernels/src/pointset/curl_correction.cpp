@@ -151,6 +151,7 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
   });
   // CGMN unless its colouring fails (more than 64 colours: a pathological numbering); then CGLS.
   if (result.solver == CurlSolver::Cgmn && !a.colour_blocks()) result.solver = CurlSolver::Cgls;
+  if (result.solver == CurlSolver::Cgls) a.prepare_transpose();
   result.sweep_colours = a.colours();
   const PcgParams cg{params.tolerance, params.max_iterations};
   const CgmnParams mn{params.tolerance, params.max_iterations, params.omega};
