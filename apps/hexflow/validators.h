@@ -40,8 +40,8 @@ inline CLI::Validator number_in(double lo, double hi) {
 /// --curl-tolerance of `mesh` and `points`.
 inline void add_curl_tolerance_option(CLI::App& cmd, double& value) {
   cmd.add_option("--curl-tolerance", value,
-                 "Relative residual of the curl-correction solve (default 5e-4; 1e-3 takes 16% fewer "
-                 "iterations for a hex ratio about 0.4 points lower, see bench/RESULTS.md)")
+                 "Relative residual of the curl-correction solve (default 5e-4; 1e-3 takes 20% fewer "
+                 "iterations for a hex ratio about 0.2 points lower, see bench/RESULTS.md)")
       ->check(number_in(1e-12, 0.5));
 }
 

@@ -84,6 +84,7 @@ TEST(Cgmn, TakesFewerIterationsThanCgls) {
 }
 
 TEST(Cgmn, StopsAtTheToleranceOfTheTrueResidual) {
+  std::srand(5);
   const System s = random_system(5, 600, 1500, 6, 40);
   const Eigen::VectorXd b = s.dense * Eigen::VectorXd::Random(1500);
   int previous = 0;

@@ -23,7 +23,7 @@ struct CurlCase {
 
 // A box grid whose g is perturbed by a smooth deterministic non-gradient field. Twisted: the
 // frames turn about z along the grid and are relabelled by a cube rotation per vertex, so that
-// the closure rows carry non-identity R_ij (and a few triangles are FF-singular).
+// the closure rows carry non-identity R_ij.
 CurlCase noisy_grid(bool twisted = false, int nx = 3, int ny = 2, int nz = 2) {
   CurlCase s{Field(datasets::make_structured_grid(nx, ny, nz, 1.0), Eigen::Matrix3d::Identity(), 1.0), {}, {}};
   if (twisted)
@@ -106,24 +106,24 @@ INSTANTIATE_TEST_SUITE_P(CurlCorrection, CurlSolvers,
 
 TEST_P(CurlSolvers, IsTheMinimumNormSolutionOfTheConstraints) {
   for (bool twisted : {false, true}) {
-  const CurlCase s = noisy_grid(twisted);
-  kernels::CurlCorrectionParams p;
-  p.gamma = 1e9;  // no clamp
-  p.tolerance = 1e-12;
-  p.solver = GetParam();
-  const auto r = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
-  ASSERT_TRUE(r.converged);
-  EXPECT_EQ(r.solver, GetParam());
-  EXPECT_GT(r.curl_before, 0.01);
-  EXPECT_LT(r.residual_solved, 1e-9);
-  EXPECT_EQ(r.clamped_edges, 0u);
-  const Eigen::MatrixXd a = dense_constraints(s);
-  EXPECT_EQ(static_cast<std::size_t>(a.rows()), r.closure_rows + r.boundary_rows);
-  const Eigen::VectorXd g = stacked(s.t.gradient);
-  const Eigen::VectorXd ref = -a.completeOrthogonalDecomposition().solve(a * g);  // minimum norm
-  const Eigen::VectorXd c = stacked(r.correction);
-  EXPECT_LT((c - ref).norm(), 1e-8 * ref.norm()) << twisted;
-  EXPECT_LT((a * (g + c)).norm(), 1e-8 * (a * g).norm()) << twisted;
+    const CurlCase s = noisy_grid(twisted);
+    kernels::CurlCorrectionParams p;
+    p.gamma = 1e9;  // no clamp
+    p.tolerance = 1e-12;
+    p.solver = GetParam();
+    const auto r = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+    ASSERT_TRUE(r.converged);
+    EXPECT_EQ(r.solver, GetParam());
+    EXPECT_GT(r.curl_before, 0.01);
+    EXPECT_LT(r.residual_solved, 1e-9);
+    EXPECT_EQ(r.clamped_edges, 0u);
+    const Eigen::MatrixXd a = dense_constraints(s);
+    EXPECT_EQ(static_cast<std::size_t>(a.rows()), r.closure_rows + r.boundary_rows);
+    const Eigen::VectorXd g = stacked(s.t.gradient);
+    const Eigen::VectorXd ref = -a.completeOrthogonalDecomposition().solve(a * g);  // minimum norm
+    const Eigen::VectorXd c = stacked(r.correction);
+    EXPECT_LT((c - ref).norm(), 1e-8 * ref.norm()) << twisted;
+    EXPECT_LT((a * (g + c)).norm(), 1e-8 * (a * g).norm()) << twisted;
   }
 }
 
@@ -198,6 +198,28 @@ TEST(CurlCorrection, CgmnAgreesWithCglsInFewerIterationsAndIdenticalBitsAtAnyThr
   const auto one = solve(kernels::CurlSolver::Cgmn, 1);
   EXPECT_EQ(one.iterations, mn.iterations);
   for (std::size_t e = 0; e < mn.correction.size(); ++e) ASSERT_EQ(one.correction[e], mn.correction[e]) << e;
+  // The same at the default tolerance (float sweeps).
+  p.tolerance = kernels::CurlCorrectionParams::kDefaultTolerance;
+  const auto f2 = solve(kernels::CurlSolver::Cgmn, 2), f1 = solve(kernels::CurlSolver::Cgmn, 1);
+  ASSERT_TRUE(f2.converged);
+  EXPECT_EQ(f1.iterations, f2.iterations);
+  for (std::size_t e = 0; e < f2.correction.size(); ++e) ASSERT_EQ(f1.correction[e], f2.correction[e]) << e;
+  EXPECT_LT((stacked(f2.correction) - cl).norm(), 1e-3 * cl.norm());
+}
+
+TEST(CurlCorrection, CglsTakesOverWhenTheSweepNeedsTooManyColours) {
+  const CurlCase s = noisy_grid(true, 12, 10, 9);
+  kernels::CurlCorrectionParams p;
+  p.max_sweep_colours = 1;  // the blocks of this grid need more
+  const auto fallback = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+  EXPECT_EQ(fallback.solver, kernels::CurlSolver::Cgls);
+  EXPECT_EQ(fallback.sweep_colours, 0u);
+  ASSERT_TRUE(fallback.converged);
+  p.max_sweep_colours = 64;
+  p.solver = kernels::CurlSolver::Cgls;
+  const auto asked = kernels::compute_curl_correction(s.f.mesh.points, s.f.edges, s.f.tris, s.f.frames(), s.t, s.ff, p);
+  EXPECT_EQ(fallback.iterations, asked.iterations);
+  for (std::size_t e = 0; e < asked.correction.size(); ++e) ASSERT_EQ(fallback.correction[e], asked.correction[e]) << e;
 }
 
 }  // namespace

@@ -95,8 +95,9 @@ class ConstraintMatrix {
       boundary_[b] = {static_cast<EdgeId>(col_of_edge_[boundary[b].edge]), boundary[b].axis};
     // In column order: the sweeps and sums over them then read x in order (in the mesh's edge
     // order they missed the cache: an eighth of a sweep's time for a twentieth of its rows).
-    std::sort(boundary_.begin(), boundary_.end(),
-              [](const BoundaryRow& l, const BoundaryRow& r) { return l.edge != r.edge ? l.edge < r.edge : l.axis < r.axis; });
+    std::sort(boundary_.begin(), boundary_.end(), [](const BoundaryRow& l, const BoundaryRow& r) {
+      return l.edge != r.edge ? l.edge < r.edge : l.axis < r.axis;
+    });
   }
 
   std::size_t rows() const { return 3 * num_tris_ + boundary_.size(); }
@@ -138,11 +139,14 @@ class ConstraintMatrix {
 
   // Colours blocks of consecutive triangles (in the row order: compact regions) so that no two
   // blocks of a colour share a column: greedy in block order, one bit per colour and column.
-  // Returns false if that takes more than 64 colours (then there is no sweep). The blocks are
-  // as large as leaves ~256 of them: a block's entries are cold when its colour comes (the
-  // neighbouring blocks ran in other colours), so larger blocks reload fewer (512 -> 8192
-  // triangles: ~10% faster on 2.2 M); their size depends on the mesh only.
-  bool colour_blocks() {
+  // Returns false if that takes more than max_colours (at most 64; then there is no sweep). The
+  // blocks are as large as leaves ~256 of them, within 512 to 8192 triangles: a block's entries
+  // are cold when its colour comes (the neighbouring blocks ran in other colours), so larger
+  // blocks reload fewer (512 -> 8192 triangles: ~10% faster on 2.2 M); the size depends on the
+  // mesh only.
+  bool colour_blocks(int max_colours = 64) {
+    HEXFLOW_ASSERT(max_colours >= 1 && max_colours <= 64);
+    const std::uint64_t all = max_colours == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << max_colours) - 1;
     sweep_block_ = std::clamp<std::size_t>(std::bit_floor(std::max<std::size_t>(num_tris_ / 256, 1)), 512, 8192);
     const std::size_t nblk = (num_tris_ + sweep_block_ - 1) / sweep_block_;
     std::vector<std::uint64_t> used(num_edges_, 0);
@@ -153,7 +157,10 @@ class ConstraintMatrix {
       std::uint64_t forbid = 0;
       for (std::size_t k = first; k != last; ++k)
         for (int role = 0; role < 3; ++role) forbid |= used[tri_cols_[k][role]];
-      if (~forbid == 0) return false;
+      if ((forbid & all) == all) {
+        colour_ptr_.clear();
+        return false;
+      }
       const int c = std::countr_zero(~forbid);
       for (std::size_t k = first; k != last; ++k)
         for (int role = 0; role < 3; ++role) used[tri_cols_[k][role]] |= std::uint64_t{1} << c;

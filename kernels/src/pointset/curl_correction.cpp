@@ -1,18 +1,13 @@
 #include "hexflow/kernels/pointset/curl_correction.h"
 
-#include "constraint_matrix.h"
-
 #include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/parallel_scan.h>
-#include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 
+#include "constraint_matrix.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
-#include "hexflow/engine/spatial_order.h"
 #include "hexflow/kernels/sparse/cgls.h"
 #include "hexflow/kernels/sparse/cgmn.h"
 
@@ -124,7 +119,7 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
   }
   const std::vector<TriId> regular = regular_triangles(ff_singular);
   ConstraintMatrix a(points, edges, tris, regular,
-                           boundary_rows(points, edges, tris, frames, transport, params.aligned_cos), transport);
+                     boundary_rows(points, edges, tris, frames, transport, params.aligned_cos), transport);
   result.closure_rows = a.closure_rows();
   result.boundary_rows = a.boundary_rows();
 
@@ -150,7 +145,7 @@ CurlCorrectionResult compute_curl_correction(std::span<const Vec3> points, const
     for (std::size_t k = rr.begin(); k != rr.end(); ++k) ag[k] = -ag[k];
   });
   // CGMN unless its colouring fails (more than 64 colours: a pathological numbering); then CGLS.
-  if (result.solver == CurlSolver::Cgmn && !a.colour_blocks()) result.solver = CurlSolver::Cgls;
+  if (result.solver == CurlSolver::Cgmn && !a.colour_blocks(params.max_sweep_colours)) result.solver = CurlSolver::Cgls;
   if (result.solver == CurlSolver::Cgls) a.prepare_transpose();
   result.sweep_colours = a.colours();
   const PcgParams cg{params.tolerance, params.max_iterations};

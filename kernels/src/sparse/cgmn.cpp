@@ -12,6 +12,10 @@
 
 namespace hexflow::kernels {
 
+namespace {
+constexpr int kStallChecks = 8;
+}  // namespace
+
 template <class T>
 PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, std::span<double> x,
                      const CgmnParams& params) {
@@ -43,8 +47,8 @@ PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, 
     p[k] = r[k] = double{w[k]};
     return r[k] * r[k];
   });
-  double res2 = bb;
-  int it = 0;
+  double res2 = bb, best = bb;
+  int it = 0, stalled = 0;
   while (rr > 0 && it < params.max_iterations) {
     a.sweep(w, {}, params.omega, true);
     a.sweep(w, {}, params.omega, false);
@@ -58,10 +62,11 @@ PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, 
     });
     const double beta = rr_next / rr;
     rr = rr_next;
+    // p is rounded to T as w is: x moves along exactly the p whose image (I - Q) p = p - w is.
     oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& rg) {
       for (std::size_t k = rg.begin(); k != rg.end(); ++k) {
-        p[k] = r[k] + beta * p[k];
-        w[k] = static_cast<T>(p[k]);
+        w[k] = static_cast<T>(r[k] + beta * p[k]);
+        p[k] = double{w[k]};
       }
     });
     ++it;
@@ -69,6 +74,12 @@ PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, 
     if (it % params.check_every == 0) {
       res2 = a.residual_norm2(x, b);
       if (res2 <= target) break;
+      // A floor of the rounding (float sweeps on an ill-conditioned A): no lower residual in
+      // kStallChecks checks ends the solve, not converged.
+      if (res2 < best)
+        best = res2, stalled = 0;
+      else if (++stalled == kStallChecks)
+        break;
     }
   }
   if (it % params.check_every != 0 || it == 0) res2 = a.residual_norm2(x, b);

@@ -5,9 +5,10 @@
 /// the backward sweep does the rows in exactly the reverse order; the double sweep is the
 /// affine map x -> Q x + R b with Q symmetric, 0 <= Q <= I for 0 < omega < 2. CG solves
 /// (I - Q) x = R b. Every step adds multiples of rows of A to x, so from x = 0 the iterates stay
-/// in range(A^T) and converge to the minimum-norm solution, as CGLS's do; the sweeps make it a
-/// preconditioned method (CGLS is its Jacobi counterpart), which on mesh curl operators takes
-/// about a third of CGLS's iterations for about the same cost per iteration.
+/// in range(A^T) and converge to the minimum-norm solution, as CGLS's do. The sweeps make it CG
+/// on A A^T preconditioned by SSOR (CGLS has no preconditioner beyond the rows' scaling): on the
+/// curl correction's constraints it takes a third of CGLS's iterations (120 vs 349 on the 1 M-tet
+/// engine block, 256 vs 780 at 10 M) at ~1.5x the cost of one (bench/RESULTS.md).
 #pragma once
 #include <cstddef>
 #include <span>
@@ -17,8 +18,9 @@
 namespace hexflow::kernels {
 
 /// The rows of A, as sweeps on vectors of T (double, or float: the swept vector is the
-/// direction, whose rounding CG tolerates as it does float directions in solve_pcg; x, the
-/// residual and every sum stay double). An operator whose rows fall into groups that share no
+/// direction p, rounded to T; x, the residual and every sum stay double. The image (I - Q) p =
+/// p - sweep(p) then carries a rounding of ~1e-7 |p|, large relative to the image for the
+/// slowest directions: float suits moderate tolerances, >= 1e-5 as in the curl correction). An operator whose rows fall into groups that share no
 /// column (colours) may run each group in parallel: the result must not depend on the thread count.
 template <class T>
 class KaczmarzOperatorOf {
@@ -43,8 +45,8 @@ struct CgmnParams {
 /// Solves A x = b from x = 0 (x's input is ignored). Each iteration is one double sweep (on a T
 /// copy w of the direction p, with b = 0: (I - Q) p = p - w) and three fused vector passes; |b - A x| is computed every
 /// check_every iterations and at the end (relative_residual is that true value). Stops on the
-/// tolerance, the iteration limit, or a breakdown (p . (I - Q) p <= 0: p in the kernel of A up
-/// to rounding). Bitwise reproducible at any thread count if the operator is.
+/// tolerance, the iteration limit, a breakdown (p . (I - Q) p <= 0: p in the kernel of A up to
+/// rounding), or a stall (no lower |b - A x| in 8 checks: a floor of the rounding). Bitwise reproducible at any thread count if the operator is.
 template <class T>
 PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, std::span<double> x,
                      const CgmnParams& params);
