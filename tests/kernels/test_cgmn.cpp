@@ -95,9 +95,32 @@ TEST(Cgmn, StopsAtTheToleranceOfTheTrueResidual) {
     const double truth = (s.dense * to_eigen(x) - b).norm() / b.norm();
     EXPECT_LE(truth, tol) << tol;
     EXPECT_NEAR(r.relative_residual, truth, 1e-6 * truth) << tol;
-    EXPECT_EQ(r.iterations % CgmnParams{}.check_every, 0) << tol;  // stops at a check
     EXPECT_GT(r.iterations, previous) << tol;
     previous = r.iterations;
+  }
+}
+
+TEST(Cgmn, SparseResidualChecksOvershootTheToleranceByFewIterations) {
+  // The iterates do not depend on the limit: the first iteration count whose true residual
+  // meets the tolerance, found by stopping after every count, against the solve's own stop.
+  std::srand(5);
+  const System s = random_system(5, 600, 1500, 6, 40);
+  const Eigen::VectorXd b = s.dense * Eigen::VectorXd::Random(1500);
+  const int every = CgmnParams{}.check_every;
+  for (double tol : {1e-3, 1e-8}) {
+    std::vector<double> x(1500);
+    const PcgResult r = solve_cgmn(CsrKaczmarz<double>(s.a), to_std(b), x, {tol, 10000});
+    ASSERT_TRUE(r.converged) << tol;
+    int first = 0;
+    for (int limit = 1; limit <= r.iterations && first == 0; ++limit) {
+      std::vector<double> xl(1500);
+      const PcgResult rl = solve_cgmn(CsrKaczmarz<double>(s.a), to_std(b), xl, {tol, limit});
+      if (rl.relative_residual <= tol) first = limit;
+    }
+    ASSERT_GT(first, 0) << tol;
+    EXPECT_GE(r.iterations, first) << tol;
+    EXPECT_LT(r.iterations, first + 4 * every) << tol;  // the widest interval between checks
+    EXPECT_GE(r.iterations, every) << tol;
   }
 }
 

@@ -67,6 +67,26 @@ inline const std::array<SignedPermutation, kBoundary + 3>& transpose_ops() {
   return table;
 }
 
+// The rotations with their signs in T (the homogeneous sweeps compute in T).
+template <class T>
+struct SignedPermutationOf {
+  std::array<std::uint8_t, 3> perm;
+  std::array<T, 3> sign;
+};
+
+template <class T>
+const std::array<SignedPermutationOf<T>, CubeRotation::kCount>& rotation_signs() {
+  static const auto table = [] {
+    std::array<SignedPermutationOf<T>, CubeRotation::kCount> t{};
+    for (int i = 0; i < CubeRotation::kCount; ++i) {
+      const CubeRotation r = CubeRotation::from_index(i);
+      for (int d = 0; d < 3; ++d) t[i].perm[d] = r.perm()[d], t[i].sign[d] = static_cast<T>(r.sign()[d]);
+    }
+    return t;
+  }();
+  return table;
+}
+
 inline const std::array<SignedPermutation, CubeRotation::kCount>& rotations() {
   static const auto table = [] {
     std::array<SignedPermutation, CubeRotation::kCount> t{};
@@ -203,17 +223,41 @@ class ConstraintMatrix {
         x2[d] = static_cast<T>(v2 - delta);
       }
     };
-    auto colour = [&](std::size_t c) {
+    // b = 0 (every sweep of CG's directions but the first) in T's own arithmetic: a triangle
+    // waits on the stores of the one before it that shares an edge, and float -> double -> float
+    // conversions on that chain nearly doubled its latency.
+    const auto& rot_t = rotation_signs<T>();
+    const T scale0 = static_cast<T>(-omega * s * s);
+    auto homogeneous = [&](std::size_t k) {
+      T* x0 = &x[3 * std::size_t{tri_cols_[k][0]}];
+      T* x1 = &x[3 * std::size_t{tri_cols_[k][1]}];
+      T* x2 = &x[3 * std::size_t{tri_cols_[k][2]}];
+      const auto& r = rot_t[tri_rot_[k]];
+      for (int d = 0; d < 3; ++d) {
+        const T v0 = x0[d], v1 = x1[r.perm[d]], v2 = x2[d];
+        const T delta = scale0 * ((v0 - v2) + r.sign[d] * v1);  // two operations deep, not three
+        x0[d] = v0 + delta;
+        x1[r.perm[d]] = v1 + r.sign[d] * delta;
+        x2[d] = v2 - delta;
+      }
+    };
+    auto blocks = [&](std::size_t c, auto&& one) {
       oneapi::tbb::parallel_for(Range(colour_ptr_[c], colour_ptr_[c + 1], 1), [&](const Range& rb) {
         for (std::size_t i = rb.begin(); i != rb.end(); ++i) {
           const std::size_t first = colour_blocks_[i] * sweep_block_;
           const std::size_t last = std::min(num_tris_, first + sweep_block_);
           if (forward)
-            for (std::size_t k = first; k != last; ++k) triangle(k);
+            for (std::size_t k = first; k != last; ++k) one(k);
           else
-            for (std::size_t k = last; k-- != first;) triangle(k);
+            for (std::size_t k = last; k-- != first;) one(k);
         }
       });
+    };
+    auto colour = [&](std::size_t c) {
+      if (rhs)
+        blocks(c, triangle);
+      else
+        blocks(c, homogeneous);
     };
     auto boundary = [&] {  // one entry each, no two on the same entry: any order
       const std::size_t base = closure_rows();

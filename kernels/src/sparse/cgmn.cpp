@@ -2,6 +2,7 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -14,6 +15,21 @@ namespace hexflow::kernels {
 
 namespace {
 constexpr int kStallChecks = 8;
+constexpr int kMaxCheckStretch = 4;  // checks at most 4 check_every apart
+
+// Iterations until the next computation of |b - A x|: half the iterations the faster of two
+// convergence rates predicts are still needed (the mean rate since the start, the rate since
+// the last check), within [every, 4 every]. A check costs about half an iteration; checking
+// every 4 took ~12% of the curl correction's solve, this ~4%, for an overshoot of at most
+// 4 every - 1 iterations (fewer: the intervals shrink towards the tolerance).
+int next_check_interval(double res2, double last2, double bb, double target, int it, int since, int every) {
+  if (!(res2 > target) || !(res2 < last2)) return every;
+  const double mean = std::log(res2 / bb) / it, recent = std::log(res2 / last2) / since;
+  const double rate = std::min(mean, recent);  // log of the squared residual per iteration, < 0
+  if (!(rate < 0)) return every;
+  const double needed = std::log(target / res2) / rate;
+  return std::clamp(static_cast<int>(needed / 2), every, kMaxCheckStretch * every);
+}
 }  // namespace
 
 template <class T>
@@ -39,25 +55,32 @@ PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, 
   const double target = params.tolerance * params.tolerance * bb;
   // r = R b (the double sweep of 0 with b), p = r; w is the swept copy of p. q = (I - Q) p is
   // p - w, recomputed where needed instead of stored.
-  std::vector<T> w(n, T{0});
-  std::vector<double> r(n), p(n);
+  std::vector<T> w(n, T{0}), p(n);  // p holds T values anyway (see below): stored as T
+  std::vector<double> r(n);
   a.sweep(w, b, params.omega, true);
   a.sweep(w, b, params.omega, false);
   double rr = deterministic_sum(n, 0.0, [&](std::size_t k) {
-    p[k] = r[k] = double{w[k]};
+    r[k] = double{w[k]};
+    p[k] = w[k];
     return r[k] * r[k];
   });
   double res2 = bb, best = bb;
-  int it = 0, stalled = 0;
+  int it = 0, stalled = 0, checked = 0, next_check = params.check_every;
+  bool fresh = false;  // res2 is |b - A x|^2 of the current x
   while (rr > 0 && it < params.max_iterations) {
+    fresh = false;
     a.sweep(w, {}, params.omega, true);
     a.sweep(w, {}, params.omega, false);
-    const double pq = deterministic_sum(n, 0.0, [&](std::size_t k) { return p[k] * (p[k] - double{w[k]}); });
+    const double pq = deterministic_sum(n, 0.0, [&](std::size_t k) {
+      const double pk = p[k];
+      return pk * (pk - double{w[k]});
+    });
     if (!(pq > 0)) break;  // p is (up to rounding) in the kernel of A: nothing left to gain
     const double alpha = rr / pq;
     const double rr_next = deterministic_sum(n, 0.0, [&](std::size_t k) {
-      x[k] += alpha * p[k];
-      r[k] -= alpha * (p[k] - double{w[k]});
+      const double pk = p[k];
+      x[k] += alpha * pk;
+      r[k] -= alpha * (pk - double{w[k]});
       return r[k] * r[k];
     });
     const double beta = rr_next / rr;
@@ -65,15 +88,19 @@ PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, 
     // p is rounded to T as w is: x moves along exactly the p whose image (I - Q) p = p - w is.
     oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& rg) {
       for (std::size_t k = rg.begin(); k != rg.end(); ++k) {
-        w[k] = static_cast<T>(r[k] + beta * p[k]);
-        p[k] = double{w[k]};
+        w[k] = static_cast<T>(r[k] + beta * double{p[k]});
+        p[k] = w[k];
       }
     });
     ++it;
     if (it % 16 == 0) progress_tick();
-    if (it % params.check_every == 0) {
+    if (it == next_check) {
+      const double last2 = res2;
       res2 = a.residual_norm2(x, b);
+      fresh = true;
       if (res2 <= target) break;
+      next_check = it + next_check_interval(res2, last2, bb, target, it, it - checked, params.check_every);
+      checked = it;
       // A floor of the rounding (float sweeps on an ill-conditioned A): no lower residual in
       // kStallChecks checks ends the solve, not converged.
       if (res2 < best)
@@ -82,7 +109,7 @@ PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, 
         break;
     }
   }
-  if (it % params.check_every != 0 || it == 0) res2 = a.residual_norm2(x, b);
+  if (!fresh) res2 = a.residual_norm2(x, b);
   result.iterations = it;
   result.relative_residual = std::sqrt(res2 / bb);
   result.converged = res2 <= target;

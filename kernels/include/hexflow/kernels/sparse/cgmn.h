@@ -39,14 +39,17 @@ struct CgmnParams {
   double tolerance = 1e-10;  ///< stop when |b - A x| <= tolerance |b|
   int max_iterations = 10000;
   double omega = 1.0;        ///< relaxation of the sweeps, in (0, 2)
-  int check_every = 4;       ///< iterations between two computations of |b - A x|
+  int check_every = 4;       ///< least iterations between two computations of |b - A x|
 };
 
 /// Solves A x = b from x = 0 (x's input is ignored). Each iteration is one double sweep (on a T
-/// copy w of the direction p, with b = 0: (I - Q) p = p - w) and three fused vector passes; |b - A x| is computed every
-/// check_every iterations and at the end (relative_residual is that true value). Stops on the
-/// tolerance, the iteration limit, a breakdown (p . (I - Q) p <= 0: p in the kernel of A up to
-/// rounding), or a stall (no lower |b - A x| in 8 checks: a floor of the rounding). Bitwise reproducible at any thread count if the operator is.
+/// copy w of the direction p, with b = 0: (I - Q) p = p - w) and three fused vector passes.
+/// |b - A x| is computed after check_every iterations, then at intervals of check_every to
+/// 4 check_every (half what the convergence rate so far predicts is left), and at the end
+/// (relative_residual is that true value). Stops on the tolerance, the iteration limit, a
+/// breakdown (p . (I - Q) p <= 0: p in the kernel of A up to rounding), or a stall (no lower
+/// |b - A x| in 8 checks: a floor of the rounding). Bitwise reproducible at any thread count if
+/// the operator is.
 template <class T>
 PcgResult solve_cgmn(const KaczmarzOperatorOf<T>& a, std::span<const double> b, std::span<double> x,
                      const CgmnParams& params);
