@@ -47,7 +47,7 @@ int points(const PointsArgs& a, Streams io) {
   po.compare_without_curl = !a.no_curl && !a.report.empty();  // the report gives both counts
   const kernels::FrameInput frames{fs.field.rotation, fs.field.size};
   const graph::PointSetStage ps =
-      graph::run_point_set_stage(fs.input.mesh, build_tet_adjacency(fs.input.mesh), frames, po);
+      graph::run_point_set_stage(fs.input.mesh, fs.input.adjacency, frames, po);
   if (vtu)
     graph::write_point_set_vtu(out, ps.points, a.force);
   else

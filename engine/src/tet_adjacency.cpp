@@ -1,9 +1,10 @@
 #include "hexflow/engine/tet_adjacency.h"
 
 #include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/errors.h"
@@ -12,14 +13,13 @@
 namespace hexflow {
 
 namespace {
-// A facet as two 64-bit words: (smallest, middle vertex) then (largest vertex, facet id).
-// Sorting them groups equal triangles, and the facet id makes every key unique, so the sorted
-// order (and therefore the result) is the same at any thread count.
+// A facet within the bucket of its smallest vertex: (middle, largest vertex) then its id.
+// Sorting a bucket groups equal triangles, and the id makes every key unique, so the order
+// (and therefore the result) is the same at any thread count.
 struct FacetKey {
-  std::uint64_t hi, lo;
-  bool operator<(const FacetKey& o) const { return hi < o.hi || (hi == o.hi && lo < o.lo); }
-  bool same_triangle(const FacetKey& o) const { return hi == o.hi && (lo >> 32) == (o.lo >> 32); }
-  FacetId facet() const { return static_cast<FacetId>(lo & 0xffffffffu); }
+  std::uint64_t tail;
+  FacetId f;
+  bool operator<(const FacetKey& o) const { return tail < o.tail || (tail == o.tail && f < o.f); }
 };
 
 // Parity of the permutation sorting the facet's outward vertex order: two tets glued properly
@@ -29,46 +29,72 @@ bool facet_parity(const Tet& t, unsigned lf) {
   return ((a > b) + (a > c) + (b > c)) % 2;
 }
 
-FacetKey make_key(const Tet& t, unsigned lf, FacetId f) {
+std::array<index_t, 3> sorted_facet(const Tet& t, unsigned lf) {
   std::array<index_t, 3> v = {t[kTetFacetVerts[lf][0]], t[kTetFacetVerts[lf][1]], t[kTetFacetVerts[lf][2]]};
   if (v[0] > v[1]) std::swap(v[0], v[1]);
   if (v[1] > v[2]) std::swap(v[1], v[2]);
   if (v[0] > v[1]) std::swap(v[0], v[1]);
-  return {(std::uint64_t{v[0]} << 32) | v[1], (std::uint64_t{v[2]} << 32) | f};
+  return v;
 }
 }  // namespace
 
 TetAdjacency build_tet_adjacency(const TetMesh& mesh) {
   using Range = oneapi::tbb::blocked_range<std::size_t>;
-  const std::size_t nt = mesh.tets.size();
+  const std::size_t nt = mesh.tets.size(), nv = mesh.points.size();
   HEXFLOW_ASSERT(nt <= kMaxTets);
   const std::size_t nf = 4 * nt;
+  TetAdjacency adj;
+  adj.opposite.resize(nf);
+  if (nt == 0) return adj;
 
+  // Facets bucketed by their smallest vertex (a counting sort: ~24 facets a bucket), then each
+  // bucket sorted in cache. One global sort of the 4 n keys instead took twice as long.
+  std::vector<std::atomic<index_t>> cursor(nv + 1);
+  std::atomic<bool> out_of_range{false};
+  oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const Tet& tet = mesh.tets[t];
+      if (std::max({tet[0], tet[1], tet[2], tet[3]}) >= nv) {
+        out_of_range.store(true, std::memory_order_relaxed);
+        continue;
+      }
+      for (unsigned lf = 0; lf < 4; ++lf) cursor[sorted_facet(tet, lf)[0]].fetch_add(1, std::memory_order_relaxed);
+    }
+  });
+  HEXFLOW_ASSERT(!out_of_range.load());
+  std::vector<std::size_t> ptr(nv + 1, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    ptr[v + 1] = ptr[v] + cursor[v].load(std::memory_order_relaxed);
+    cursor[v].store(static_cast<index_t>(ptr[v]), std::memory_order_relaxed);
+  }
   std::vector<FacetKey> keys(nf);
   oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
     for (std::size_t t = r.begin(); t != r.end(); ++t)
-      for (unsigned lf = 0; lf < 4; ++lf)
-        keys[4 * t + lf] = make_key(mesh.tets[t], lf, static_cast<FacetId>(4 * t + lf));
+      for (unsigned lf = 0; lf < 4; ++lf) {
+        const auto v = sorted_facet(mesh.tets[t], lf);
+        const index_t at = cursor[v[0]].fetch_add(1, std::memory_order_relaxed);
+        keys[at] = {(std::uint64_t{v[1]} << 32) | v[2], static_cast<FacetId>(4 * t + lf)};
+      }
   });
-  oneapi::tbb::parallel_sort(keys.begin(), keys.end());
 
-  TetAdjacency adj;
-  adj.opposite.resize(nf);
   auto parity = [&](FacetId f) { return facet_parity(mesh.tets[tet_of(f)], local_of(f)); };
-  // Each run of equal triangles is handled by the task that owns its first key.
-  oneapi::tbb::parallel_for(Range(0, nf, kGrainCheap), [&](const Range& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      if (i > 0 && keys[i].same_triangle(keys[i - 1])) continue;
-      std::size_t j = i + 1;
-      while (j < nf && keys[j].same_triangle(keys[i])) ++j;
-      const std::size_t run = j - i;
-      if (run == 1) {
-        adj.opposite[keys[i].facet()] = kBorder;
-      } else if (run == 2 && parity(keys[i].facet()) != parity(keys[i + 1].facet())) {
-        adj.opposite[keys[i].facet()] = keys[i + 1].facet();
-        adj.opposite[keys[i + 1].facet()] = keys[i].facet();
-      } else {  // three or more tets, or two on the same side (folded over / duplicated)
-        for (std::size_t k = i; k < j; ++k) adj.opposite[keys[k].facet()] = kNonManifold;
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v) {
+      const auto first = keys.begin() + static_cast<std::ptrdiff_t>(ptr[v]);
+      const auto last = keys.begin() + static_cast<std::ptrdiff_t>(ptr[v + 1]);
+      std::sort(first, last);
+      for (auto i = first; i != last;) {
+        auto j = i + 1;
+        while (j != last && j->tail == i->tail) ++j;
+        if (j - i == 1) {
+          adj.opposite[i->f] = kBorder;
+        } else if (j - i == 2 && parity(i->f) != parity((i + 1)->f)) {
+          adj.opposite[i->f] = (i + 1)->f;
+          adj.opposite[(i + 1)->f] = i->f;
+        } else {  // three or more tets, or two on the same side (folded over / duplicated)
+          for (auto k = i; k != j; ++k) adj.opposite[k->f] = kNonManifold;
+        }
+        i = j;
       }
     }
   });

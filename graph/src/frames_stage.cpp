@@ -14,7 +14,7 @@ FrameStage run_frame_stage(const std::filesystem::path& input, const FrameStageO
   kernels::FrameFieldParams params;
   params.size = options.size;
   if (!options.size_field.empty()) params.vertex_size = evaluate_size_field(options.size_field, s.input.mesh);
-  s.field = kernels::compute_frame_field(s.input.mesh, build_tet_adjacency(s.input.mesh), params);
+  s.field = kernels::compute_frame_field(s.input.mesh, s.input.adjacency, params);
   s.seconds_frame_field = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

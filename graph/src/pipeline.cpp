@@ -149,7 +149,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
                               " tets need about " + mib(need) + ", above --max-memory " +
                               mib(options.max_memory_bytes) + ": stopped before the heavy stages");
       }
-      run.adjacency = build_tet_adjacency(out.input.mesh);
+      run.adjacency = std::move(out.input.adjacency);  // built by the validation
     });
     return InputMsg{};
   });

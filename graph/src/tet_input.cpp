@@ -11,7 +11,7 @@
 
 namespace hexflow::graph {
 
-std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
+std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file, TetAdjacency* adjacency) {
   if (mesh.tets.empty()) throw InputError(file, {}, "the mesh has no tetrahedra");
   if (const std::size_t v = first_out_of_range(mesh.points); v < mesh.points.size())
     throw InputError(file, FileLocation::item("vertex", v),
@@ -33,7 +33,7 @@ std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
     throw InputError(file, FileLocation::item("tetrahedron", o.first_inverted),
                      "inverted tetrahedron (orientation opposite to the rest of the mesh); " +
                          std::to_string(o.inverted) + " in all");
-  const TetAdjacency adj = build_tet_adjacency(mesh);
+  TetAdjacency adj = build_tet_adjacency(mesh);
   if (adj.num_nonmanifold_facets) {
     FacetId f = 0;
     while (adj.opposite[f] != kNonManifold) ++f;
@@ -61,6 +61,7 @@ std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file) {
                      "the boundary intersects itself (" + std::to_string(si.count) +
                          " pairs of boundary triangles cross or touch): parts of the mesh overlap or touch without "
                          "sharing vertices");
+  if (adjacency) *adjacency = std::move(adj);
   return flipped;
 }
 
@@ -93,7 +94,7 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
                            " hexahedra, prisms or pyramids: a tetrahedral mesh is needed");
     in.mesh = to_tet_mesh(m);
   }
-  in.flipped_tets = validate_tet_mesh(in.mesh, path.string());
+  in.flipped_tets = validate_tet_mesh(in.mesh, path.string(), &in.adjacency);
   in.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return in;
 }

@@ -20,8 +20,9 @@ struct TetAdjacency {
   bool is_border(FacetId f) const { return opposite[f] == kBorder; }
 };
 
-/// Builds the adjacency by sorting facet keys (sorted vertex triple, then facet id) in parallel
-/// and pairing equal neighbours: O(n log n), deterministic, no locks.
+/// Builds the adjacency by bucketing the facets by their smallest vertex (a counting sort with
+/// atomic cursors), sorting each bucket by (middle, largest vertex, facet id) and pairing equal
+/// neighbours: deterministic (the keys are unique), no locks.
 /// Precondition: tets have 4 distinct vertices < num_vertices().
 TetAdjacency build_tet_adjacency(const TetMesh& mesh);
 

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 
+#include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/engine/tet_mesh.h"
 
 namespace hexflow::graph {
@@ -20,6 +21,7 @@ struct TetInput {
   std::size_t steiner_points = 0;
   std::size_t steiner_cap = 0;  ///< TetGen's bound on them (0: none); reached: refinement cut short
   std::size_t flipped_tets = 0;  ///< tets of a negatively oriented mesh that were reoriented
+  TetAdjacency adjacency;        ///< of mesh, built by the validation (no stage builds it again)
   double seconds = 0;            ///< wall time of reading + tetrahedralizing
 };
 
@@ -30,7 +32,8 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
 
 /// Checks a tet mesh read from `file` (same rules as load_tet_input). The majority orientation
 /// is taken as the file's convention: a mostly negative mesh is reoriented (returns the number
-/// of tets flipped), and tets against the majority are an error naming the first one.
-std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file);
+/// of tets flipped), and tets against the majority are an error naming the first one. The
+/// adjacency it builds of the (reoriented) mesh goes to `adjacency` where that is not null.
+std::size_t validate_tet_mesh(TetMesh& mesh, const std::string& file, TetAdjacency* adjacency = nullptr);
 
 }  // namespace hexflow::graph
