@@ -7,6 +7,7 @@
 
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/cell_tables.h"
+#include "hexflow/engine/errors.h"
 #include "hexflow/engine/tet_adjacency.h"
 
 namespace hexflow {
@@ -123,6 +124,23 @@ TEST(TetAdjacency, IdenticalAtOneAndTwoThreads) {
     two = build_tet_adjacency(m);
   }
   EXPECT_EQ(one.opposite, two.opposite);
+}
+
+TEST(TetAdjacency, VertexOutOfRangeIsAnInternalError) {
+  // The buckets are per vertex: an index past the points must not be written through.
+  TetMesh m;
+  m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.tets = {{0, 1, 2, 3}, {0, 1, 2, 4}};
+  EXPECT_THROW(build_tet_adjacency(m), InternalError);
+}
+
+TEST(TetAdjacency, IsolatedVerticesAndATetAlone) {
+  TetMesh m;
+  m.points = {{5, 5, 5}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {7, 7, 7}};
+  m.tets = {{1, 2, 3, 4}};
+  const TetAdjacency adj = build_tet_adjacency(m);
+  EXPECT_EQ(adj.num_border_facets, 4u);
+  for (FacetId f = 0; f < 4; ++f) EXPECT_TRUE(adj.is_border(f));
 }
 
 TEST(TetAdjacency, EmptyMesh) {
