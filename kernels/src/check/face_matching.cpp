@@ -6,6 +6,7 @@
 #include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <atomic>
 
 #include "check/check_detail.h"
 
@@ -15,8 +16,14 @@ namespace {
 
 constexpr std::size_t kNoMatch = std::numeric_limits<std::size_t>::max();
 
+// Written out: std::array's == went through a memcmp call per comparison (a tenth of the check).
+bool same_key(const std::array<index_t, 4>& a, const std::array<index_t, 4>& b) {
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3];
+}
+
 bool key_less(const FaceRecord& a, const FaceRecord& b) {
-  if (a.key != b.key) return a.key < b.key;
+  for (int k = 0; k < 4; ++k)
+    if (a.key[k] != b.key[k]) return a.key[k] < b.key[k];
   if (a.cell != b.cell) return a.cell < b.cell;
   return a.local < b.local;
 }
@@ -38,6 +45,31 @@ std::uint64_t pair_key(index_t a, index_t b) {
   if (a > b) std::swap(a, b);
   return (std::uint64_t{a} << 32) | b;
 }
+
+// A set of vertex pairs as one bit per hash (16 to 32 bits per pair): membership tests with
+// no false negatives, built in parallel (an OR is order-free: the same bits at any thread count).
+class PairFilter {
+ public:
+  template <class Fill>
+  PairFilter(std::size_t count, Fill&& fill) {
+    shift_ = 64 - 6;  // at least one word
+    while ((std::size_t{1} << (64 - shift_)) < 16 * std::max<std::size_t>(count, 1)) --shift_;
+    words_ = std::vector<std::atomic<std::uint64_t>>(std::size_t{1} << (64 - shift_ - 6));
+    fill([&](std::uint64_t key) {
+      const std::uint64_t h = hash(key);
+      words_[h >> 6].fetch_or(std::uint64_t{1} << (h & 63), std::memory_order_relaxed);
+    });
+  }
+  bool operator()(std::uint64_t key) const {
+    const std::uint64_t h = hash(key);
+    return (words_[h >> 6].load(std::memory_order_relaxed) >> (h & 63)) & 1;
+  }
+
+ private:
+  std::uint64_t hash(std::uint64_t key) const { return (key * 0x9E3779B97F4A7C15ull) >> shift_; }
+  int shift_;
+  std::vector<std::atomic<std::uint64_t>> words_;
+};
 
 std::string pair_name(std::uint64_t k) {
   return std::to_string(k >> 32) + "-" + std::to_string(k & 0xffffffffu);
@@ -122,7 +154,7 @@ class FacePass {
   void match() {
     for (std::size_t i = 0; i < recs_.size();) {
       std::size_t j = i + 1;
-      while (j < recs_.size() && recs_[j].key == recs_[i].key) ++j;
+      while (j < recs_.size() && same_key(recs_[j].key, recs_[i].key)) ++j;
       const std::size_t n = j - i;
       if (n == 1) {
         (recs_[i].size == 3 ? open_tris_ : open_quads_).push_back(i);
@@ -151,7 +183,7 @@ class FacePass {
     const std::array<index_t, 4> key = {k3[0], k3[1], k3[2], kInvalid};
     auto it = std::lower_bound(open_tris_.begin(), open_tris_.end(), key,
                                [&](std::size_t r, const std::array<index_t, 4>& k) { return recs_[r].key < k; });
-    return it != open_tris_.end() && recs_[*it].key == key ? *it : kNoMatch;
+    return it != open_tris_.end() && same_key(recs_[*it].key, key) ? *it : kNoMatch;
   }
 
   void pair_quads_with_triangles() {
@@ -258,19 +290,39 @@ class FacePass {
       std::uint32_t face;  // index into recs_
       std::uint8_t realized;  // diagonals only: is it an edge of the mesh's surface at this quad
     };
-    std::vector<Pair> diags, quad_edges;
-    for (std::size_t r = 0; r < recs_.size(); ++r) {
-      if (recs_[r].size != 4) continue;
+    std::vector<std::uint32_t> quads;
+    for (std::size_t r = 0; r < recs_.size(); ++r)
+      if (recs_[r].size == 4) quads.push_back(static_cast<std::uint32_t>(r));
+    std::vector<Pair> diags(2 * quads.size()), quad_edges;
+    oneapi::tbb::parallel_for(std::size_t{0}, quads.size(), [&](std::size_t q) {
+      const std::uint32_t r = quads[q];
       const auto c = cyclic(recs_[r]);
-      const auto face = static_cast<std::uint32_t>(r);
       for (int d = 0; d < 2; ++d) {
         const bool realized = realized_diag_[r] < 0 || realized_diag_[r] == d;
-        diags.push_back({pair_key(c[d], c[d + 2]), face, static_cast<std::uint8_t>(realized)});
+        diags[2 * q + d] = {pair_key(c[d], c[d + 2]), r, static_cast<std::uint8_t>(realized)};
       }
-      for (int k = 0; k < 4; ++k) quad_edges.push_back({pair_key(c[k], c[(k + 1) % 4]), face, 0});
-    }
+    });
     auto by_pair = [](const Pair& a, const Pair& b) { return a.pair != b.pair ? a.pair < b.pair : a.face < b.face; };
     oneapi::tbb::parallel_sort(diags.begin(), diags.end(), by_pair);
+    // Almost no edge is a quad's diagonal: a one-hash bit filter of the diagonals (no false
+    // negatives, ~2% false positives: most diagonals are in two records) spares the binary
+    // search of the others, and keeps the quads' edges to the few that can be one. Searching
+    // all of them (~25 cache misses each in 18 M diagonals at 10 M tets) was most of the check.
+    const PairFilter is_diag(diags.size(), [&](auto&& add) {
+      oneapi::tbb::parallel_for(std::size_t{0}, diags.size(), [&](std::size_t i) { add(diags[i].pair); });
+    });
+    std::vector<std::uint8_t> maybe(quads.size());  // per quad: its edges that may be diagonals
+    oneapi::tbb::parallel_for(std::size_t{0}, quads.size(), [&](std::size_t q) {
+      const auto c = cyclic(recs_[quads[q]]);
+      for (int k = 0; k < 4; ++k)
+        if (is_diag(pair_key(c[k], c[(k + 1) % 4]))) maybe[q] |= static_cast<std::uint8_t>(1u << k);
+    });
+    for (std::size_t q = 0; q < quads.size(); ++q) {
+      if (!maybe[q]) continue;
+      const auto c = cyclic(recs_[quads[q]]);
+      for (int k = 0; k < 4; ++k)
+        if (maybe[q] >> k & 1) quad_edges.push_back({pair_key(c[k], c[(k + 1) % 4]), quads[q], 0});
+    }
     oneapi::tbb::parallel_sort(quad_edges.begin(), quad_edges.end(), by_pair);
     auto range = [](const std::vector<Pair>& v, std::uint64_t key) {
       auto lo = std::lower_bound(v.begin(), v.end(), key, [](const Pair& p, std::uint64_t k) { return p.pair < k; });
@@ -284,13 +336,22 @@ class FacePass {
     std::vector<std::uint32_t> contact(diags.size(), kInvalid);
     oneapi::tbb::parallel_for(std::size_t{0}, diags.size(), [&](std::size_t i) {
       const FaceRecord& q1 = recs_[diags[i].face];
-      for (const auto* list : {&diags, &quad_edges}) {
-        const auto [lo, hi] = range(*list, diags[i].pair);
+      const std::uint64_t key = diags[i].pair;
+      auto consider = [&](auto lo, auto hi) {
         for (auto it = lo; it != hi; ++it) {
           const FaceRecord& q2 = recs_[it->face];
-          if (q2.cell == q1.cell || q2.key == q1.key) continue;
+          if (q2.cell == q1.cell || same_key(q2.key, q1.key)) continue;
           contact[i] = std::min(contact[i], it->face);
         }
+      };
+      // diags[i]'s own run of equal diagonals lies around it: no search.
+      std::size_t lo = i, hi = i + 1;
+      while (lo > 0 && diags[lo - 1].pair == key) --lo;
+      while (hi < diags.size() && diags[hi].pair == key) ++hi;
+      consider(diags.begin() + static_cast<std::ptrdiff_t>(lo), diags.begin() + static_cast<std::ptrdiff_t>(hi));
+      if (!quad_edges.empty()) {
+        const auto [elo, ehi] = range(quad_edges, key);
+        consider(elo, ehi);
       }
     });
     for (std::size_t i = 0; i < diags.size(); ++i) {
@@ -311,7 +372,9 @@ class FacePass {
       const CellType type = cells_.type_of(cell, index);
       const auto v = cells_.verts(cell);
       for (const auto& e : cell_info(type).edges) {
-        const auto [lo, hi] = range(diags, pair_key(v[e[0]], v[e[1]]));
+        const std::uint64_t key = pair_key(v[e[0]], v[e[1]]);
+        if (!is_diag(key)) continue;
+        const auto [lo, hi] = range(diags, key);
         for (auto it = lo; it != hi; ++it)
           if (it->realized && recs_[it->face].cell != cell) {
             hits[cell] = static_cast<std::uint32_t>(it - diags.begin());
