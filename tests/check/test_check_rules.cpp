@@ -1,6 +1,9 @@
 // Each violation of the mesh check, on the smallest mesh that shows it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+
 #include "hexflow/kernels/check/mesh_check.h"
 #include "mixed_grid.h"
 
@@ -92,6 +95,22 @@ TEST(CheckRules, QuadsSharingThreeVerticesOrADiagonal) {
   for (int k = 0; k < 6; ++k) d.points.emplace_back(1 + k, 3, 2);
   d.hexes.push_back({b[4], base, b[6], base + 1, base + 2, base + 3, base + 4, base + 5});
   EXPECT_GT(count(check_hexdom(d), Violation::CrossedQuads), 0u) << check_hexdom(d).summary();
+}
+
+TEST(CheckRules, QuadWithAnotherQuadsDiagonalAsItsEdge) {
+  // The second hex's bottom quad runs 4-6-x-y: the cube's top diagonal 4-6 is its edge (only
+  // the quads' edges that are some quad's diagonal are kept for this rule: this is one).
+  HexDomMesh m = unit_cube();
+  const Hex a = m.hexes[0];  // a copy: the push_back below may move the cells
+  const index_t base = static_cast<index_t>(m.points.size());
+  for (int k = 0; k < 6; ++k) m.points.emplace_back(2 + k, -3, 4);
+  m.hexes.push_back({a[4], a[6], base, base + 1, base + 2, base + 3, base + 4, base + 5});
+  const auto r = check_hexdom(m);
+  EXPECT_GT(count(r, Violation::CrossedQuads), 0u) << r.summary();
+  EXPECT_NE(r.violations[static_cast<std::size_t>(Violation::CrossedQuads)].first.find(
+                std::to_string(std::min(a[4], a[6])) + "-" + std::to_string(std::max(a[4], a[6]))),
+            std::string::npos)
+      << r.summary();
 }
 
 TEST(CheckRules, EdgeOfACellOnAQuadDiagonal) {
