@@ -34,8 +34,9 @@ int convert(const ConvertArgs& a, Streams io) {
   const HexDomMesh& m = file.mesh;
   if (io::is_surface_format(fout)) {
     TetMesh tm = to_tet_mesh(m);
-    graph::validate_tet_mesh(tm, in.string());  // a boundary of broken tets would be garbage
-    const BoundarySurface b = extract_boundary(tm, build_tet_adjacency(tm));
+    TetAdjacency adjacency;
+    graph::validate_tet_mesh(tm, in.string(), &adjacency);  // a boundary of broken tets would be garbage
+    const BoundarySurface b = extract_boundary(tm, adjacency);
     io::write_surface(out, b.surface, wo);
     io.out << fmt::format("wrote the boundary of {} to {}: {} vertices, {} triangles\n", in.string(), out.string(),
                           b.surface.points.size(), b.surface.tris.size());

@@ -67,7 +67,7 @@ inline const std::array<SignedPermutation, kBoundary + 3>& transpose_ops() {
   return table;
 }
 
-// The rotations with their signs in T (the homogeneous sweeps compute in T).
+// The rotations with their signs in T (the homogeneous sweeps compute in T, the rest in double).
 template <class T>
 struct SignedPermutationOf {
   std::array<std::uint8_t, 3> perm;
@@ -82,15 +82,6 @@ const std::array<SignedPermutationOf<T>, CubeRotation::kCount>& rotation_signs()
       const CubeRotation r = CubeRotation::from_index(i);
       for (int d = 0; d < 3; ++d) t[i].perm[d] = r.perm()[d], t[i].sign[d] = static_cast<T>(r.sign()[d]);
     }
-    return t;
-  }();
-  return table;
-}
-
-inline const std::array<SignedPermutation, CubeRotation::kCount>& rotations() {
-  static const auto table = [] {
-    std::array<SignedPermutation, CubeRotation::kCount> t{};
-    for (int i = 0; i < CubeRotation::kCount; ++i) t[i] = signed_permutation(CubeRotation::from_index(i));
     return t;
   }();
   return table;
@@ -207,14 +198,14 @@ class ConstraintMatrix {
   template <class T>
   void sweep(std::span<T> x, std::span<const double> b, double omega, bool forward) const {
     HEXFLOW_ASSERT(!colour_ptr_.empty() || num_tris_ == 0);
-    const auto& rot = rotations();
+    const auto& rot = rotation_signs<double>();
     const double s = kClosureScale;
     const double* rhs = b.empty() ? nullptr : b.data();
     auto triangle = [&](std::size_t k) {
       T* x0 = &x[3 * std::size_t{tri_cols_[k][0]}];
       T* x1 = &x[3 * std::size_t{tri_cols_[k][1]}];
       T* x2 = &x[3 * std::size_t{tri_cols_[k][2]}];
-      const SignedPermutation& r = rot[tri_rot_[k]];
+      const auto& r = rot[tri_rot_[k]];
       for (int d = 0; d < 3; ++d) {
         const double v0 = x0[d], v1 = x1[r.perm[d]], v2 = x2[d];
         const double delta = omega * s * ((rhs ? rhs[3 * k + d] : 0.0) - s * (v0 + r.sign[d] * v1 - v2));
@@ -282,7 +273,7 @@ class ConstraintMatrix {
   // where y is not null; partial sums per fixed block of rows, added in block order.
   template <class T>
   double rows_pass(std::span<const T> x, T* y, const double* b, double closure_scale) const {
-    const auto& rot = rotations();
+    const auto& rot = rotation_signs<double>();
     const std::size_t nblk = (num_tris_ + kTriBlock - 1) / kTriBlock;
     partial_.resize(nblk + 1);
     oneapi::tbb::parallel_for(Range(0, nblk, 1), [&](const Range& rb) {
@@ -293,7 +284,7 @@ class ConstraintMatrix {
           const T* x0 = &x[3 * std::size_t{tri_cols_[k][0]}];
           const T* x1 = &x[3 * std::size_t{tri_cols_[k][1]}];
           const T* x2 = &x[3 * std::size_t{tri_cols_[k][2]}];
-          const SignedPermutation& r = rot[tri_rot_[k]];
+          const auto& r = rot[tri_rot_[k]];
           for (int d = 0; d < 3; ++d) {
             const double v = closure_scale * (double{x0[d]} + r.sign[d] * double{x1[r.perm[d]]} - double{x2[d]});
             if (y) y[3 * k + d] = static_cast<T>(v);
