@@ -1,12 +1,13 @@
 #include "hexflow/engine/mesh_edges.h"
 
 #include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <atomic>
 
-#include "detail/edge_keys.h"
+#include "detail/edge_buckets.h"
 #include "hexflow/engine/cell_tables.h"
+#include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 
 namespace hexflow {
@@ -22,24 +23,87 @@ EdgeId MeshEdges::find(VertId a, VertId b) const {
   return it != last && *it == key ? static_cast<EdgeId>(it - edges.begin()) : kInvalid;
 }
 
-MeshEdges build_mesh_edges(const TetMesh& mesh) {
-  std::vector<std::uint64_t> keys(6 * mesh.tets.size());
-  oneapi::tbb::parallel_for(Range(0, mesh.tets.size(), kGrainCheap), [&](const Range& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t)
-      for (unsigned e = 0; e < 6; ++e)
-        keys[6 * t + e] = detail::edge_key(mesh.tets[t][kTetEdges[e][0]], mesh.tets[t][kTetEdges[e][1]]);
-  });
-  oneapi::tbb::parallel_sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+namespace detail {
 
-  MeshEdges m;
-  m.edges.resize(keys.size());
-  oneapi::tbb::parallel_for(Range(0, keys.size(), kGrainCheap), [&](const Range& r) {
-    for (std::size_t e = r.begin(); e != r.end(); ++e) m.edges[e] = {detail::edge_key_lo(keys[e]), detail::edge_key_hi(keys[e])};
+EdgeBuckets unique_edges_by_lo(const TetMesh& mesh) {
+  const std::size_t nt = mesh.tets.size(), nv = mesh.points.size();
+  EdgeBuckets out;
+  out.lo_ptr.assign(nv + 1, 0);
+  if (nt == 0) return out;
+  std::vector<std::atomic<std::size_t>> cursor(nv + 1);
+  std::atomic<bool> out_of_range{false};
+  oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const Tet& tet = mesh.tets[t];
+      if (std::max({tet[0], tet[1], tet[2], tet[3]}) >= nv) {
+        out_of_range.store(true, std::memory_order_relaxed);
+        continue;
+      }
+      for (const auto& e : kTetEdges)
+        cursor[std::min(tet[e[0]], tet[e[1]])].fetch_add(1, std::memory_order_relaxed);
+    }
   });
-  m.lo_ptr.assign(mesh.points.size() + 1, 0);
-  for (const auto& e : m.edges) ++m.lo_ptr[e[0] + 1];
-  for (std::size_t v = 0; v < mesh.points.size(); ++v) m.lo_ptr[v + 1] += m.lo_ptr[v];
+  HEXFLOW_ASSERT(!out_of_range.load());
+  std::vector<std::size_t> ptr(nv + 1, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    ptr[v + 1] = ptr[v] + cursor[v].load(std::memory_order_relaxed);
+    cursor[v].store(ptr[v], std::memory_order_relaxed);
+  }
+  std::vector<VertId> hi(ptr[nv]);
+  oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t)
+      for (const auto& e : kTetEdges) {
+        const VertId a = mesh.tets[t][e[0]], b = mesh.tets[t][e[1]];
+        hi[cursor[std::min(a, b)].fetch_add(1, std::memory_order_relaxed)] = std::max(a, b);
+      }
+  });
+  // Each bucket sorted and made unique in place; its unique count lands in lo_ptr[v + 1].
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v) {
+      const auto first = hi.begin() + static_cast<std::ptrdiff_t>(ptr[v]);
+      const auto last = hi.begin() + static_cast<std::ptrdiff_t>(ptr[v + 1]);
+      std::sort(first, last);
+      out.lo_ptr[v + 1] = static_cast<index_t>(std::unique(first, last) - first);
+    }
+  });
+  std::size_t total = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    total += out.lo_ptr[v + 1];
+    HEXFLOW_ASSERT(total < kInvalid);  // edge ids are 32-bit
+    out.lo_ptr[v + 1] = static_cast<index_t>(total);
+  }
+  out.hi.resize(total);
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v)
+      std::copy_n(hi.begin() + static_cast<std::ptrdiff_t>(ptr[v]), out.lo_ptr[v + 1] - out.lo_ptr[v],
+                  out.hi.begin() + out.lo_ptr[v]);
+  });
+  return out;
+}
+
+double mean_edge_length(const EdgeBuckets& e, const std::vector<Vec3>& points) {
+  if (e.hi.empty()) return 0.0;
+  const std::size_t nv = e.lo_ptr.size() - 1;
+  // Per vertex, then the vertices in order: the sum's shape depends on the mesh alone.
+  const double sum = deterministic_sum(nv, 0.0, [&](std::size_t v) {
+    double s = 0;
+    for (index_t k = e.lo_ptr[v]; k != e.lo_ptr[v + 1]; ++k) s += (points[v] - points[e.hi[k]]).norm();
+    return s;
+  });
+  return sum / static_cast<double>(e.hi.size());
+}
+
+}  // namespace detail
+
+MeshEdges build_mesh_edges(const TetMesh& mesh) {
+  detail::EdgeBuckets b = detail::unique_edges_by_lo(mesh);
+  MeshEdges m;
+  m.edges.resize(b.hi.size());
+  oneapi::tbb::parallel_for(Range(0, mesh.points.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v)
+      for (index_t e = b.lo_ptr[v]; e != b.lo_ptr[v + 1]; ++e) m.edges[e] = {static_cast<VertId>(v), b.hi[e]};
+  });
+  m.lo_ptr = std::move(b.lo_ptr);
   // Vertex -> edges: counting sort by endpoint keeps edge ids increasing within each vertex.
   m.vertex_ptr.assign(mesh.points.size() + 1, 0);
   for (const auto& e : m.edges) {
@@ -58,8 +122,11 @@ MeshEdges build_mesh_edges(const TetMesh& mesh) {
 
 double mean_edge_length(const MeshEdges& edges, std::span<const Vec3> points) {
   if (edges.edges.empty()) return 0.0;
-  const double sum = deterministic_sum(edges.edges.size(), 0.0, [&](std::size_t e) {
-    return (points[edges.edges[e][0]] - points[edges.edges[e][1]]).norm();
+  // Grouped exactly as detail::mean_edge_length: bitwise the same as average_edge_length(mesh).
+  const double sum = deterministic_sum(edges.lo_ptr.size() - 1, 0.0, [&](std::size_t v) {
+    double s = 0;
+    for (index_t k = edges.lo_ptr[v]; k != edges.lo_ptr[v + 1]; ++k) s += (points[v] - points[edges.edges[k][1]]).norm();
+    return s;
   });
   return sum / static_cast<double>(edges.edges.size());
 }

@@ -2,14 +2,13 @@
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_reduce.h>
-#include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <atomic>
 
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/parallel.h"
-#include "detail/edge_keys.h"
+#include "detail/edge_buckets.h"
 
 namespace hexflow {
 
@@ -76,30 +75,11 @@ double total_volume(const TetMesh& mesh) {
   return deterministic_sum(mesh.tets.size(), 0.0, [&](std::size_t i) { return mesh.volume(static_cast<TetId>(i)); });
 }
 
-namespace {
-std::vector<std::uint64_t> sorted_tet_edges(const TetMesh& mesh) {
-  std::vector<std::uint64_t> keys(mesh.tets.size() * 6);
-  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, mesh.tets.size(), kGrainCheap),
-                            [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
-                              for (std::size_t i = r.begin(); i != r.end(); ++i)
-                                for (unsigned e = 0; e < 6; ++e)
-                                  keys[6 * i + e] = detail::edge_key(mesh.tets[i][kTetEdges[e][0]],
-                                                                     mesh.tets[i][kTetEdges[e][1]]);
-                            });
-  oneapi::tbb::parallel_sort(keys.begin(), keys.end());
-  return keys;
-}
-}  // namespace
-
 double average_edge_length(const TetMesh& mesh) {
-  const auto keys = sorted_tet_edges(mesh);
-  return detail::mean_unique_edge_length(keys, mesh.points);
+  return detail::mean_edge_length(detail::unique_edges_by_lo(mesh), mesh.points);
 }
 
-std::size_t count_unique_edges(const TetMesh& mesh) {
-  const auto keys = sorted_tet_edges(mesh);
-  return detail::count_unique(keys);
-}
+std::size_t count_unique_edges(const TetMesh& mesh) { return detail::unique_edges_by_lo(mesh).hi.size(); }
 
 std::size_t count_unreferenced_vertices(const TetMesh& mesh) {
   std::vector<std::uint8_t> used(mesh.points.size(), 0);

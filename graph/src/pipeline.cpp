@@ -181,6 +181,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
   flow::function_node<FramesMsg, ParamMsg> curl(g, serial, [&](FramesMsg) {
     run.timed(Stage::CurlCorrection, [&] {
       run.support = std::make_unique<ParamSupport>(prepare_param_support(out.input.mesh, run.adjacency, run.frames()));
+      out.input_avg_edge = run.support->mean_edge;  // for the report: the same value, no second pass
       run_curl_step(*run.support, run.frames(), options.pointset, out.pointset);
     });
     return ParamMsg{};
@@ -321,7 +322,6 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     throw;
   }
   if (!unchecked.empty()) publish_checked_output(unchecked, input, options, out.check);
-  out.input_avg_edge = average_edge_length(out.input.mesh);  // for the report
   out.peak_memory_bytes = peak_rss_bytes();
   out.total_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   return out;

@@ -2,6 +2,7 @@ hexflow_add_test(test_engine
   test_bits.cpp
   test_geometry.cpp
   test_tet_adjacency.cpp
+  test_mesh_edges.cpp
   test_boundary.cpp
   test_cell_tables.cpp
   test_self_intersection.cpp

@@ -82,6 +82,7 @@ TEST_P(CatalogModels, TPrimeFillsAValidBorderWithinEpsilon) {
   options.pointset.curl_correction = false;  // not this stage's concern; it would double the time
   const graph::PipelineResult a = run(input, options, 2);
   expect_valid_tprime(a, name);
+  EXPECT_EQ(a.input_avg_edge, average_edge_length(a.input.mesh)) << name;  // the report's, taken from the edges
   if (name == "cylinder" || name == "bracket") expect_same_tprime(a, run(input, options, 1), name);
 }
 

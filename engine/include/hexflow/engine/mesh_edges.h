@@ -24,7 +24,7 @@ struct MeshEdges {
   VertId other(EdgeId e, VertId v) const { return edges[e][0] == v ? edges[e][1] : edges[e][0]; }
 };
 
-/// Built with a parallel sort of the 6 #T tet edges; deterministic.
+/// Built by a counting sort of the 6 #T tet edges on their smaller end; deterministic.
 MeshEdges build_mesh_edges(const TetMesh& mesh);
 
 /// Mean length of the edges (each unique edge once): the same value as
