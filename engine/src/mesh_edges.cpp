@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <numeric>
 
 #include "detail/edge_buckets.h"
 #include "hexflow/engine/cell_tables.h"
@@ -104,19 +105,32 @@ MeshEdges build_mesh_edges(const TetMesh& mesh) {
       for (index_t e = b.lo_ptr[v]; e != b.lo_ptr[v + 1]; ++e) m.edges[e] = {static_cast<VertId>(v), b.hi[e]};
   });
   m.lo_ptr = std::move(b.lo_ptr);
-  // Vertex -> edges: counting sort by endpoint keeps edge ids increasing within each vertex.
-  m.vertex_ptr.assign(mesh.points.size() + 1, 0);
-  for (const auto& e : m.edges) {
-    ++m.vertex_ptr[e[0] + 1];
-    ++m.vertex_ptr[e[1] + 1];
-  }
-  for (std::size_t v = 0; v < mesh.points.size(); ++v) m.vertex_ptr[v + 1] += m.vertex_ptr[v];
-  m.vertex_edge.resize(2 * m.edges.size());
+  // Vertex -> edges, ids increasing: first the edges (u, v) with u < v, whose ids all come
+  // before lo_ptr[v], then v's own bucket. The first part is scattered with atomic cursors
+  // and sorted per vertex (a few entries), so the lists do not depend on the thread count.
+  const std::size_t nv = mesh.points.size();
+  std::vector<index_t> hi_count(nv, 0);
+  oneapi::tbb::parallel_for(Range(0, m.edges.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t e = r.begin(); e != r.end(); ++e)
+      std::atomic_ref<index_t>(hi_count[m.edges[e][1]]).fetch_add(1, std::memory_order_relaxed);
+  });
+  m.vertex_ptr.assign(nv + 1, 0);
+  for (std::size_t v = 0; v < nv; ++v) m.vertex_ptr[v + 1] = m.vertex_ptr[v] + hi_count[v] + (m.lo_ptr[v + 1] - m.lo_ptr[v]);
   std::vector<std::size_t> cursor(m.vertex_ptr.begin(), m.vertex_ptr.end() - 1);
-  for (std::size_t e = 0; e < m.edges.size(); ++e) {
-    m.vertex_edge[cursor[m.edges[e][0]]++] = static_cast<EdgeId>(e);
-    m.vertex_edge[cursor[m.edges[e][1]]++] = static_cast<EdgeId>(e);
-  }
+  m.vertex_edge.resize(2 * m.edges.size());
+  oneapi::tbb::parallel_for(Range(0, m.edges.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t e = r.begin(); e != r.end(); ++e)
+      m.vertex_edge[std::atomic_ref<std::size_t>(cursor[m.edges[e][1]]).fetch_add(1, std::memory_order_relaxed)] =
+          static_cast<EdgeId>(e);
+  });
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v) {
+      const auto first = m.vertex_edge.begin() + static_cast<std::ptrdiff_t>(m.vertex_ptr[v]);
+      const auto mid = first + hi_count[v];
+      std::sort(first, mid);
+      std::iota(mid, m.vertex_edge.begin() + static_cast<std::ptrdiff_t>(m.vertex_ptr[v + 1]), m.lo_ptr[v]);
+    }
+  });
   return m;
 }
 
