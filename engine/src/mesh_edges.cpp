@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <memory>
 #include <numeric>
+#include <type_traits>
 
 #include "detail/edge_buckets.h"
 #include "hexflow/engine/cell_tables.h"
@@ -26,12 +28,38 @@ EdgeId MeshEdges::find(VertId a, VertId b) const {
 
 namespace detail {
 
-EdgeBuckets unique_edges_by_lo(const TetMesh& mesh) {
+namespace {
+// A tet edge in the bucket of its smaller end: the larger end alone, or with the slot 6 t + e
+// it came from below it, so that the sort also tells each slot its edge.
+template <bool kSlots>
+using BucketKey = std::conditional_t<kSlots, std::uint64_t, VertId>;
+
+template <bool kSlots>
+BucketKey<kSlots> bucket_key(VertId hi, std::size_t slot) {
+  if constexpr (kSlots)
+    return std::uint64_t{hi} << 32 | slot;
+  else
+    return hi;
+}
+template <bool kSlots>
+VertId hi_of(BucketKey<kSlots> k) {
+  if constexpr (kSlots)
+    return static_cast<VertId>(k >> 32);
+  else
+    return k;
+}
+
+template <bool kSlots>
+EdgeBuckets bucket_edges(const TetMesh& mesh, std::vector<EdgeId>* tet_edge) {
   const std::size_t nt = mesh.tets.size(), nv = mesh.points.size();
   EdgeBuckets out;
   out.lo_ptr.assign(nv + 1, 0);
+  if constexpr (kSlots) {
+    HEXFLOW_ASSERT(6 * nt < kInvalid);  // slots fit the key's low 32 bits
+    tet_edge->resize(6 * nt);
+  }
   if (nt == 0) return out;
-  std::vector<std::atomic<std::size_t>> cursor(nv + 1);
+  std::vector<std::size_t> ptr(nv + 1, 0);
   std::atomic<bool> out_of_range{false};
   oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
     for (std::size_t t = r.begin(); t != r.end(); ++t) {
@@ -41,30 +69,37 @@ EdgeBuckets unique_edges_by_lo(const TetMesh& mesh) {
         continue;
       }
       for (const auto& e : kTetEdges)
-        cursor[std::min(tet[e[0]], tet[e[1]])].fetch_add(1, std::memory_order_relaxed);
+        std::atomic_ref<std::size_t>(ptr[std::min(tet[e[0]], tet[e[1]]) + 1]).fetch_add(1, std::memory_order_relaxed);
     }
   });
   HEXFLOW_ASSERT(!out_of_range.load());
-  std::vector<std::size_t> ptr(nv + 1, 0);
-  for (std::size_t v = 0; v < nv; ++v) {
-    ptr[v + 1] = ptr[v] + cursor[v].load(std::memory_order_relaxed);
-    cursor[v].store(ptr[v], std::memory_order_relaxed);
-  }
-  std::vector<VertId> hi(ptr[nv]);
+  for (std::size_t v = 0; v < nv; ++v) ptr[v + 1] += ptr[v];
+  std::vector<std::size_t> cursor(ptr.begin(), ptr.end() - 1);
+  // Not value-initialized: the scatter below writes every key, and so touches the pages in parallel.
+  const auto keys = std::make_unique_for_overwrite<BucketKey<kSlots>[]>(ptr[nv]);
   oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
     for (std::size_t t = r.begin(); t != r.end(); ++t)
-      for (const auto& e : kTetEdges) {
-        const VertId a = mesh.tets[t][e[0]], b = mesh.tets[t][e[1]];
-        hi[cursor[std::min(a, b)].fetch_add(1, std::memory_order_relaxed)] = std::max(a, b);
+      for (std::size_t k = 0; k < 6; ++k) {
+        const VertId a = mesh.tets[t][kTetEdges[k][0]], b = mesh.tets[t][kTetEdges[k][1]];
+        const std::size_t at = std::atomic_ref<std::size_t>(cursor[std::min(a, b)]).fetch_add(1, std::memory_order_relaxed);
+        keys[at] = bucket_key<kSlots>(std::max(a, b), 6 * t + k);
       }
   });
-  // Each bucket sorted and made unique in place; its unique count lands in lo_ptr[v + 1].
+  // Each bucket sorted, its distinct ends moved to its front (their count lands in
+  // lo_ptr[v + 1]); a slot first gets its edge's rank within the bucket.
   oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
     for (std::size_t v = r.begin(); v != r.end(); ++v) {
-      const auto first = hi.begin() + static_cast<std::ptrdiff_t>(ptr[v]);
-      const auto last = hi.begin() + static_cast<std::ptrdiff_t>(ptr[v + 1]);
+      BucketKey<kSlots>* first = keys.get() + ptr[v];
+      BucketKey<kSlots>* last = keys.get() + ptr[v + 1];
       std::sort(first, last);
-      out.lo_ptr[v + 1] = static_cast<index_t>(std::unique(first, last) - first);
+      index_t unique = 0;
+      for (const BucketKey<kSlots>* i = first; i != last; ++i) {
+        const BucketKey<kSlots> key = *i;  // read before the front may overwrite it
+        const VertId hi = hi_of<kSlots>(key);
+        if (unique == 0 || hi_of<kSlots>(first[unique - 1]) != hi) first[unique++] = bucket_key<kSlots>(hi, 0);
+        if constexpr (kSlots) (*tet_edge)[key & 0xffffffffu] = unique - 1;
+      }
+      out.lo_ptr[v + 1] = unique;
     }
   });
   std::size_t total = 0;
@@ -76,10 +111,20 @@ EdgeBuckets unique_edges_by_lo(const TetMesh& mesh) {
   out.hi.resize(total);
   oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
     for (std::size_t v = r.begin(); v != r.end(); ++v)
-      std::copy_n(hi.begin() + static_cast<std::ptrdiff_t>(ptr[v]), out.lo_ptr[v + 1] - out.lo_ptr[v],
-                  out.hi.begin() + out.lo_ptr[v]);
+      for (index_t u = 0; u != out.lo_ptr[v + 1] - out.lo_ptr[v]; ++u) out.hi[out.lo_ptr[v] + u] = hi_of<kSlots>(keys[ptr[v] + u]);
   });
+  if constexpr (kSlots)  // ranks -> ids
+    oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
+      for (std::size_t t = r.begin(); t != r.end(); ++t)
+        for (std::size_t k = 0; k < 6; ++k)
+          (*tet_edge)[6 * t + k] += out.lo_ptr[std::min(mesh.tets[t][kTetEdges[k][0]], mesh.tets[t][kTetEdges[k][1]])];
+    });
   return out;
+}
+}  // namespace
+
+EdgeBuckets unique_edges_by_lo(const TetMesh& mesh, std::vector<EdgeId>* tet_edge) {
+  return tet_edge ? bucket_edges<true>(mesh, tet_edge) : bucket_edges<false>(mesh, nullptr);
 }
 
 double mean_edge_length(const EdgeBuckets& e, const std::vector<Vec3>& points) {
@@ -97,8 +142,8 @@ double mean_edge_length(const EdgeBuckets& e, const std::vector<Vec3>& points) {
 }  // namespace detail
 
 MeshEdges build_mesh_edges(const TetMesh& mesh) {
-  detail::EdgeBuckets b = detail::unique_edges_by_lo(mesh);
   MeshEdges m;
+  detail::EdgeBuckets b = detail::unique_edges_by_lo(mesh, &m.tet_edge);
   m.edges.resize(b.hi.size());
   oneapi::tbb::parallel_for(Range(0, mesh.points.size(), kGrainCheap), [&](const Range& r) {
     for (std::size_t v = r.begin(); v != r.end(); ++v)
@@ -143,16 +188,6 @@ double mean_edge_length(const MeshEdges& edges, std::span<const Vec3> points) {
     return s;
   });
   return sum / static_cast<double>(edges.edges.size());
-}
-
-std::vector<EdgeId> tet_edge_ids(const TetMesh& mesh, const MeshEdges& edges) {
-  std::vector<EdgeId> ids(6 * mesh.tets.size());
-  oneapi::tbb::parallel_for(Range(0, mesh.tets.size(), kGrainCheap), [&](const Range& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t)
-      for (unsigned e = 0; e < 6; ++e)
-        ids[6 * t + e] = edges.find(mesh.tets[t][kTetEdges[e][0]], mesh.tets[t][kTetEdges[e][1]]);
-  });
-  return ids;
 }
 
 }  // namespace hexflow

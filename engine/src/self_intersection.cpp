@@ -58,9 +58,9 @@ bool coplanar_triangles_meet(const Tri3& a, const Tri3& b) {
   return point_in_triangle_2d(a[0], b, drop) || point_in_triangle_2d(b[0], a, drop);
 }
 
-// Closed segment [p,q] meets closed triangle t (t not degenerate).
-bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Tri3& t) {
-  const int sp = orient3d(t[0], t[1], t[2], p), sq = orient3d(t[0], t[1], t[2], q);
+// Closed segment [p,q] meets closed triangle t (t not degenerate); sp, sq: the sides of p and
+// q of t's plane (orient3d(t, p), orient3d(t, q)), which callers often know already.
+bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Tri3& t, int sp, int sq) {
   if (sp * sq > 0) return false;
   if (sp == 0 && sq == 0) {
     const int drop = dominant_axis(t);
@@ -73,15 +73,25 @@ bool segment_meets_triangle(const Vec3& p, const Vec3& q, const Tri3& t) {
   return (s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0);
 }
 
+// All three corners strictly on one side of a plane.
+bool one_side(const int s[3]) { return (s[0] > 0 && s[1] > 0 && s[2] > 0) || (s[0] < 0 && s[1] < 0 && s[2] < 0); }
+
 // Disjoint vertex sets: some edge of one triangle meets the other (that is where the
 // intersection segment of two non-coplanar triangles ends), or they overlap in a common plane.
+// Each corner's side of the other plane is computed once: a triangle strictly on one side of
+// the other's plane cannot meet it (most pairs of nearby boundary triangles), and the edge
+// tests reuse the sides.
 bool disjoint_triangles_meet(const Tri3& a, const Tri3& b) {
-  const bool coplanar = orient3d(a[0], a[1], a[2], b[0]) == 0 && orient3d(a[0], a[1], a[2], b[1]) == 0 &&
-                        orient3d(a[0], a[1], a[2], b[2]) == 0;
-  if (coplanar) return coplanar_triangles_meet(a, b);
+  int sb[3], sa[3];  // b's corners against a's plane, a's against b's
+  for (int i = 0; i < 3; ++i) sb[i] = orient3d(a[0], a[1], a[2], b[i]);
+  if (sb[0] == 0 && sb[1] == 0 && sb[2] == 0) return coplanar_triangles_meet(a, b);
+  if (one_side(sb)) return false;
+  for (int i = 0; i < 3; ++i) sa[i] = orient3d(b[0], b[1], b[2], a[i]);
+  if (one_side(sa)) return false;
   for (int i = 0; i < 3; ++i) {
-    if (segment_meets_triangle(a[i], a[(i + 1) % 3], b)) return true;
-    if (segment_meets_triangle(b[i], b[(i + 1) % 3], a)) return true;
+    const int j = (i + 1) % 3;
+    if (segment_meets_triangle(a[i], a[j], b, sa[i], sa[j])) return true;
+    if (segment_meets_triangle(b[i], b[j], a, sb[i], sb[j])) return true;
   }
   return false;
 }
@@ -116,11 +126,19 @@ bool triangles_intersect(const Tri3& a, const Tri3& b) {
   }
   // One shared vertex s: beyond s the triangles meet iff an opposite edge meets the other
   // triangle, or (coplanar) their wedges at s overlap.
+  // The sides of b1, b2 of a's plane decide three cases at once: both strictly on one side (b
+  // touches that plane at s alone), both on it (coplanar), or else the edge tests.
   const Vec3& s = a[sa[0]];
   const Vec3 &a1 = a[(sa[0] + 1) % 3], &a2 = a[(sa[0] + 2) % 3], &b1 = b[(sb[0] + 1) % 3], &b2 = b[(sb[0] + 2) % 3];
-  if (segment_meets_triangle(a1, a2, b) || segment_meets_triangle(b1, b2, a)) return true;
-  const bool coplanar = orient3d(a[0], a[1], a[2], b1) == 0 && orient3d(a[0], a[1], a[2], b2) == 0;
-  if (!coplanar) return false;
+  const int o1 = orient3d(a[0], a[1], a[2], b1), o2 = orient3d(a[0], a[1], a[2], b2);
+  if (o1 * o2 > 0) return false;
+  const bool coplanar = o1 == 0 && o2 == 0;
+  if (!coplanar) {
+    const int p1 = orient3d(b[0], b[1], b[2], a1), p2 = orient3d(b[0], b[1], b[2], a2);
+    if (p1 * p2 > 0) return false;
+    return segment_meets_triangle(a1, a2, b, p1, p2) || segment_meets_triangle(b1, b2, a, o1, o2);
+  }
+  if (segment_meets_triangle(a1, a2, b, 0, 0) || segment_meets_triangle(b1, b2, a, 0, 0)) return true;
   const int drop = dominant_axis(a);
   return strictly_inside_wedge(s, a1, a2, b1, drop) || strictly_inside_wedge(s, a1, a2, b2, drop) ||
          strictly_inside_wedge(s, b1, b2, a1, drop) || strictly_inside_wedge(s, b1, b2, a2, drop);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <memory>
 
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/errors.h"
@@ -67,7 +68,8 @@ TetAdjacency build_tet_adjacency(const TetMesh& mesh) {
     ptr[v + 1] = ptr[v] + cursor[v].load(std::memory_order_relaxed);
     cursor[v].store(static_cast<index_t>(ptr[v]), std::memory_order_relaxed);
   }
-  std::vector<FacetKey> keys(nf);
+  // Not value-initialized: the scatter writes every key, touching the pages in parallel.
+  const auto keys = std::make_unique_for_overwrite<FacetKey[]>(nf);
   oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
     for (std::size_t t = r.begin(); t != r.end(); ++t)
       for (unsigned lf = 0; lf < 4; ++lf) {
@@ -80,8 +82,8 @@ TetAdjacency build_tet_adjacency(const TetMesh& mesh) {
   auto parity = [&](FacetId f) { return facet_parity(mesh.tets[tet_of(f)], local_of(f)); };
   oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
     for (std::size_t v = r.begin(); v != r.end(); ++v) {
-      const auto first = keys.begin() + static_cast<std::ptrdiff_t>(ptr[v]);
-      const auto last = keys.begin() + static_cast<std::ptrdiff_t>(ptr[v + 1]);
+      FacetKey* first = keys.get() + ptr[v];
+      FacetKey* last = keys.get() + ptr[v + 1];
       std::sort(first, last);
       for (auto i = first; i != last;) {
         auto j = i + 1;

@@ -60,7 +60,8 @@ TEST(MeshEdges, MatchesABruteForceSetOfEdges) {
       EXPECT_EQ(got, around[v]) << "vertex " << v;
     }
     // find() and the per-tet ids agree with the list.
-    const std::vector<EdgeId> ids = tet_edge_ids(m, e);
+    const std::vector<EdgeId>& ids = e.tet_edge;
+    ASSERT_EQ(ids.size(), 6 * m.tets.size());
     for (std::size_t t = 0; t < m.tets.size(); ++t)
       for (unsigned k = 0; k < 6; ++k) {
         const auto& ed = e.edges[ids[6 * t + k]];

@@ -30,6 +30,37 @@ TEST(SelfIntersection, PairCases) {
   EXPECT_FALSE(triangles_intersect(base, {Vec3(0, 0, 0), Vec3(-1, 0, 0), Vec3(0, -1, 0)}));
 }
 
+// Random triangles on a 4^3 integer grid (exact coordinates: shared corners, shared edges and
+// coplanar pairs are frequent, a third of the pairs lie in one plane): the answer does not
+// depend on the order of the two triangles or of their corners, nor on a translation.
+TEST(SelfIntersection, RandomGridPairsAreSymmetricAndOrderFree) {
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> c(0, 3);
+  auto degenerate = [](const T3& t) { return (t[1] - t[0]).cross(t[2] - t[0]).squaredNorm() == 0; };
+  int pairs = 0, meet = 0;
+  for (int k = 0; k < 20000; ++k) {
+    T3 a, b;
+    const bool flat = k % 3 == 0;
+    for (auto& p : a) p = Vec3(c(rng), c(rng), flat ? 0 : c(rng));
+    for (auto& p : b) p = Vec3(c(rng), c(rng), flat ? 0 : c(rng));
+    if (degenerate(a) || degenerate(b)) continue;
+    ++pairs;
+    const bool r = triangles_intersect(a, b);
+    meet += r;
+    const T3 a_rot = {a[1], a[2], a[0]}, b_flip = {b[0], b[2], b[1]};
+    const Vec3 d(7, -3, 5);
+    const T3 a_moved = {a[0] + d, a[1] + d, a[2] + d}, b_moved = {b[0] + d, b[1] + d, b[2] + d};
+    ASSERT_EQ(triangles_intersect(b, a), r) << k;
+    ASSERT_EQ(triangles_intersect(a_rot, b_flip), r) << k;
+    ASSERT_EQ(triangles_intersect(b_flip, a_rot), r) << k;
+    ASSERT_EQ(triangles_intersect(a_moved, b_moved), r) << k;
+  }
+  // Both answers are well represented (the grid is small enough for many pairs to meet).
+  EXPECT_GT(pairs, 15000);
+  EXPECT_GT(meet, pairs / 5);
+  EXPECT_LT(meet, 4 * pairs / 5);
+}
+
 // Two disjoint triangles of a cylinder's cap whose corners include nearly collinear Steiner
 // points along a radius: a floating-point 2D orientation called them meeting, and the tet
 // input refused the mesh TetGen had made.

@@ -5,5 +5,6 @@ hexflow_add_test(test_pointset
   test_spatial_hash.cpp
   test_extraction.cpp
   test_frame_lattice.cpp
+  test_mesh_triangles.cpp
 )
 target_link_libraries(test_pointset PRIVATE hexflow::graph hexflow::datasets)

@@ -2,6 +2,7 @@
 #pragma once
 #include <vector>
 
+#include "hexflow/engine/mesh_edges.h"
 #include "hexflow/engine/tet_mesh.h"
 
 namespace hexflow::detail {
@@ -15,8 +16,10 @@ struct EdgeBuckets {
   std::vector<VertId> hi;       ///< #E
 };
 
-/// Throws InternalError on a vertex id out of range (meshes are validated before).
-EdgeBuckets unique_edges_by_lo(const TetMesh& mesh);
+/// With `tet_edge`, also the edge id of every tet edge (6 #T, kTetEdges order) from the same
+/// sort, without searching. Throws InternalError on a vertex id out of range (meshes are
+/// validated before).
+EdgeBuckets unique_edges_by_lo(const TetMesh& mesh, std::vector<EdgeId>* tet_edge = nullptr);
 
 /// Mean length of those edges, each once (deterministic).
 double mean_edge_length(const EdgeBuckets& e, const std::vector<Vec3>& points);

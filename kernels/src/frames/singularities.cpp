@@ -1,6 +1,7 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include "hexflow/engine/cell_tables.h"
+#include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/kernels/frames/frame_field.h"
 
@@ -32,15 +33,14 @@ std::vector<CubeRotation> edge_rotations(const MeshEdges& edges, const std::vect
 std::vector<TetId> ff_singular_tets(const TetMesh& mesh, const MeshEdges& edges,
                                     const std::vector<CubeRotation>& edge_rotation) {
   std::vector<std::uint8_t> singular(mesh.tets.size(), 0);
-  const std::vector<EdgeId> tet_edges = tet_edge_ids(mesh, edges);
-  // Local vertex pair -> local edge (kTetEdges order).
-  static constexpr int kLocalEdge[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
+  HEXFLOW_ASSERT(edges.tet_edge.size() == 6 * mesh.tets.size());
+  const std::vector<EdgeId>& tet_edges = edges.tet_edge;
   oneapi::tbb::parallel_for(Range(0, mesh.tets.size(), kGrainCheap / 4), [&](const Range& range) {
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
       const Tet& c = mesh.tets[t];
       // R_ab for a directed pair of local vertices, from the i < j table.
       auto r = [&](int a, int b) {
-        const CubeRotation rab = edge_rotation[tet_edges[6 * t + kLocalEdge[a][b]]];
+        const CubeRotation rab = edge_rotation[tet_edges[6 * t + kTetLocalEdge[a][b]]];
         return c[a] < c[b] ? rab : rab.inverse();
       };
       singular[t] = tet_is_ff_singular(r) ? 1 : 0;

@@ -21,9 +21,6 @@ namespace {
 using Range = oneapi::tbb::blocked_range<std::size_t>;
 constexpr double kMinParamVolume = 1e-12;  // 6 x parametric volume below which a tet is flat
 
-// Local vertex pair -> local edge (kTetEdges order).
-constexpr int kLocalEdge[4][4] = {{-1, 0, 1, 2}, {0, -1, 3, 4}, {1, 3, -1, 5}, {2, 4, 5, -1}};
-
 // The images of a tet's corners under the map of one of its vertices.
 struct TetMap {
   std::array<Vec3, 4> corner;
@@ -121,7 +118,7 @@ class Extractor {
         m.corner[static_cast<std::size_t>(k)] = p_.u[vo];
         continue;
       }
-      const EdgeId e = tet_edges_[6 * t + static_cast<std::size_t>(kLocalEdge[o][k])];
+      const EdgeId e = tet_edges_[6 * t + std::size_t{kTetLocalEdge[o][k]}];
       const CubeRotation r = rotation_from(edges_, p_.transport.rotation, e, vo);
       const IVec3& te = p_.translation[e];
       Vec3 tov(te[0], te[1], te[2]);
@@ -147,7 +144,8 @@ PointSet extract_points(const TetMesh& mesh, const TetAdjacency& adjacency, cons
                         const Parameterization& param, double mean_edge_length, const ExtractionParams& params) {
   const std::size_t nt = mesh.tets.size();
   HEXFLOW_ASSERT(param.singular_facets.size() == nt && param.u.size() == mesh.points.size());
-  const std::vector<EdgeId> tet_edges = tet_edge_ids(mesh, edges);
+  HEXFLOW_ASSERT(edges.tet_edge.size() == 6 * nt);
+  const std::vector<EdgeId>& tet_edges = edges.tet_edge;
   const Extractor ex(mesh, adjacency, edges, tet_edges, param, params);
   PointSet out;
 

@@ -15,7 +15,7 @@ using Range = oneapi::tbb::blocked_range<std::size_t>;
 
 MeshTriangles build_mesh_triangles(const TetMesh& mesh, const TetAdjacency& adjacency, const MeshEdges& edges) {
   const std::size_t nf = 4 * mesh.tets.size();
-  HEXFLOW_ASSERT(adjacency.opposite.size() == nf);
+  HEXFLOW_ASSERT(adjacency.opposite.size() == nf && edges.tet_edge.size() == 6 * mesh.tets.size());
   // A facet owns its triangle if no facet with a smaller id shares it.
   auto owns = [&](std::size_t f) {
     const FacetId o = adjacency.opposite[f];
@@ -45,10 +45,14 @@ MeshTriangles build_mesh_triangles(const TetMesh& mesh, const TetAdjacency& adja
       const TriId t = out.of_facet[f];
       const Tet& c = mesh.tets[tet_of(static_cast<FacetId>(f))];
       const auto& lv = kTetFacetVerts[local_of(static_cast<FacetId>(f))];
-      std::array<VertId, 3> v = {c[lv[0]], c[lv[1]], c[lv[2]]};
-      std::sort(v.begin(), v.end());
-      out.verts[t] = v;
-      out.edges[t] = {edges.find(v[0], v[1]), edges.find(v[1], v[2]), edges.find(v[0], v[2])};
+      // The facet's local vertices ordered by global id; its edges are three of the tet's.
+      std::array<std::uint8_t, 3> l = {lv[0], lv[1], lv[2]};
+      if (c[l[0]] > c[l[1]]) std::swap(l[0], l[1]);
+      if (c[l[1]] > c[l[2]]) std::swap(l[1], l[2]);
+      if (c[l[0]] > c[l[1]]) std::swap(l[0], l[1]);
+      out.verts[t] = {c[l[0]], c[l[1]], c[l[2]]};
+      const EdgeId* te = &edges.tet_edge[6 * tet_of(static_cast<FacetId>(f))];
+      out.edges[t] = {te[kTetLocalEdge[l[0]][l[1]]], te[kTetLocalEdge[l[1]][l[2]]], te[kTetLocalEdge[l[0]][l[2]]]};
       out.border[t] = adjacency.opposite[f] == kBorder ? 1 : 0;
     }
   });

@@ -45,6 +45,14 @@ const CellInfo& cell_info(CellType type);
 /// Outward facets of a positive tet: facet lf is opposite local vertex lf.
 inline constexpr std::array<std::array<std::uint8_t, 3>, 4> kTetFacetVerts = {{{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}};
 inline constexpr std::array<std::array<std::uint8_t, 2>, 6> kTetEdges = {{{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}}};
+/// Local vertex pair -> its local edge in kTetEdges (6 on the diagonal: no edge).
+inline constexpr std::uint8_t kTetLocalEdge[4][4] = {{6, 0, 1, 2}, {0, 6, 3, 4}, {1, 3, 6, 5}, {2, 4, 5, 6}};
+static_assert([] {
+  for (std::uint8_t e = 0; e < 6; ++e)
+    if (kTetLocalEdge[kTetEdges[e][0]][kTetEdges[e][1]] != e || kTetLocalEdge[kTetEdges[e][1]][kTetEdges[e][0]] != e)
+      return false;
+  return true;
+}());
 
 /// Volume of a cell by the divergence theorem over its faces, each face fanned around its
 /// centroid (exact for planar faces; for warped quads, the volume of that triangulated hull).

@@ -15,6 +15,7 @@ struct MeshEdges {
   std::vector<std::size_t> vertex_ptr;       ///< #V + 1: edges around v are vertex_edge[vertex_ptr[v] ..)
   std::vector<EdgeId> vertex_edge;           ///< 2 #E, increasing edge ids per vertex
   std::vector<EdgeId> lo_ptr;                ///< #V + 1: edges whose smaller end is v are lo_ptr[v] ..
+  std::vector<EdgeId> tet_edge;              ///< 6 #T: the edge ids of each tet, in kTetEdges order
 
   index_t num_edges() const { return static_cast<index_t>(edges.size()); }
   /// Id of edge {a, b}, or kInvalid if it is not an edge (binary search among the edges whose
@@ -24,14 +25,12 @@ struct MeshEdges {
   VertId other(EdgeId e, VertId v) const { return edges[e][0] == v ? edges[e][1] : edges[e][0]; }
 };
 
-/// Built by a counting sort of the 6 #T tet edges on their smaller end; deterministic.
+/// Built by a counting sort of the 6 #T tet edges on their smaller end, whose per-vertex sorts
+/// also give every tet its edge ids (no searches); deterministic.
 MeshEdges build_mesh_edges(const TetMesh& mesh);
 
 /// Mean length of the edges (each unique edge once): the same value as
 /// average_edge_length(mesh), without sorting the tet edges again.
 double mean_edge_length(const MeshEdges& edges, std::span<const Vec3> points);
-
-/// The 6 edge ids of each tet, in kTetEdges order (6 #T).
-std::vector<EdgeId> tet_edge_ids(const TetMesh& mesh, const MeshEdges& edges);
 
 }  // namespace hexflow
