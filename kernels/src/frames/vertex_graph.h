@@ -5,6 +5,8 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
+#include <memory>
 #include <vector>
 
 #include "hexflow/engine/cell_tables.h"
@@ -44,22 +46,27 @@ inline VertexGraph build_vertex_graph(const TetMesh& mesh, std::vector<VertId> o
   g.at = std::move(order);
   g.index.assign(nv, kInvalid);
   for_rows(nv, kGrainCheap, [&](std::size_t i) { g.index[g.at[i]] = static_cast<index_t>(i); });
-  // Tets around each vertex (counting sort), then per row: the other corners, sorted, unique.
+  // Tets around each vertex (a counting sort with atomic cursors: a row's order of tets is not
+  // fixed, but only its sorted, unique set of other corners is kept), then per row the other
+  // corners. The scratch arrays are written in full before they are read: not zero-filled.
   std::vector<std::size_t> tptr(nv + 1, 0);
-  for (const Tet& t : mesh.tets)
-    for (VertId v : t) ++tptr[g.index[v] + 1];
+  for_rows(mesh.tets.size(), kGrainCheap, [&](std::size_t t) {
+    for (VertId v : mesh.tets[t]) std::atomic_ref<std::size_t>(tptr[g.index[v] + 1]).fetch_add(1, std::memory_order_relaxed);
+  });
   for (std::size_t i = 0; i < nv; ++i) tptr[i + 1] += tptr[i];
-  std::vector<TetId> inc(tptr[nv]);
+  const auto inc = std::make_unique_for_overwrite<TetId[]>(tptr[nv]);
   {
     std::vector<std::size_t> cur(tptr.begin(), tptr.end() - 1);
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t)
-      for (VertId v : mesh.tets[t]) inc[cur[g.index[v]]++] = static_cast<TetId>(t);
+    for_rows(mesh.tets.size(), kGrainCheap, [&](std::size_t t) {
+      for (VertId v : mesh.tets[t])
+        inc[std::atomic_ref<std::size_t>(cur[g.index[v]]).fetch_add(1, std::memory_order_relaxed)] = static_cast<TetId>(t);
+    });
   }
-  std::vector<index_t> scratch(3 * inc.size());
+  const auto scratch = std::make_unique_for_overwrite<index_t[]>(3 * tptr[nv]);
   std::vector<std::size_t> count(nv);
   for_rows(nv, 256, [&](std::size_t i) {
     const VertId v = g.at[i];
-    index_t* out = scratch.data() + 3 * tptr[i];
+    index_t* out = scratch.get() + 3 * tptr[i];
     std::size_t n = 0;
     for (std::size_t k = tptr[i]; k < tptr[i + 1]; ++k)
       for (VertId w : mesh.tets[inc[k]])
@@ -71,7 +78,7 @@ inline VertexGraph build_vertex_graph(const TetMesh& mesh, std::vector<VertId> o
   for (std::size_t i = 0; i < nv; ++i) g.ptr[i + 1] = g.ptr[i] + count[i];
   g.nbr.resize(g.ptr[nv]);
   for_rows(nv, kGrainCheap, [&](std::size_t i) {
-    std::copy_n(scratch.data() + 3 * tptr[i], count[i], g.nbr.data() + g.ptr[i]);
+    std::copy_n(scratch.get() + 3 * tptr[i], count[i], g.nbr.data() + g.ptr[i]);
   });
   return g;
 }
