@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "detail/edge_buckets.h"
+#include "detail/tet_counting.h"
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
@@ -60,19 +61,10 @@ EdgeBuckets bucket_edges(const TetMesh& mesh, std::vector<EdgeId>* tet_edge) {
   }
   if (nt == 0) return out;
   std::vector<std::size_t> ptr(nv + 1, 0);
-  std::atomic<bool> out_of_range{false};
-  oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      const Tet& tet = mesh.tets[t];
-      if (std::max({tet[0], tet[1], tet[2], tet[3]}) >= nv) {
-        out_of_range.store(true, std::memory_order_relaxed);
-        continue;
-      }
-      for (const auto& e : kTetEdges)
-        std::atomic_ref<std::size_t>(ptr[std::min(tet[e[0]], tet[e[1]]) + 1]).fetch_add(1, std::memory_order_relaxed);
-    }
+  detail::for_each_tet_checked(mesh, [&](const Tet& tet) {
+    for (const auto& e : kTetEdges)
+      std::atomic_ref<std::size_t>(ptr[std::min(tet[e[0]], tet[e[1]]) + 1]).fetch_add(1, std::memory_order_relaxed);
   });
-  HEXFLOW_ASSERT(!out_of_range.load());
   for (std::size_t v = 0; v < nv; ++v) ptr[v + 1] += ptr[v];
   std::vector<std::size_t> cursor(ptr.begin(), ptr.end() - 1);
   // Not value-initialized: the scatter below writes every key, and so touches the pages in parallel.

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <memory>
 
+#include "detail/tet_counting.h"
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
@@ -51,18 +52,9 @@ TetAdjacency build_tet_adjacency(const TetMesh& mesh) {
   // Facets bucketed by their smallest vertex (a counting sort: ~24 facets a bucket), then each
   // bucket sorted in cache. One global sort of the 4 n keys instead took twice as long.
   std::vector<std::atomic<index_t>> cursor(nv + 1);
-  std::atomic<bool> out_of_range{false};
-  oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      const Tet& tet = mesh.tets[t];
-      if (std::max({tet[0], tet[1], tet[2], tet[3]}) >= nv) {
-        out_of_range.store(true, std::memory_order_relaxed);
-        continue;
-      }
-      for (unsigned lf = 0; lf < 4; ++lf) cursor[sorted_facet(tet, lf)[0]].fetch_add(1, std::memory_order_relaxed);
-    }
+  detail::for_each_tet_checked(mesh, [&](const Tet& tet) {
+    for (unsigned lf = 0; lf < 4; ++lf) cursor[sorted_facet(tet, lf)[0]].fetch_add(1, std::memory_order_relaxed);
   });
-  HEXFLOW_ASSERT(!out_of_range.load());
   std::vector<std::size_t> ptr(nv + 1, 0);
   for (std::size_t v = 0; v < nv; ++v) {
     ptr[v + 1] = ptr[v] + cursor[v].load(std::memory_order_relaxed);

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <map>
-#include <numeric>
-#include <random>
 #include <set>
 
 #include "hexflow/datasets/structured_grid.h"
@@ -12,28 +10,15 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/mesh_edges.h"
 #include "hexflow/engine/tet_mesh.h"
+#include "support/shuffled_mesh.h"
 
 namespace hexflow {
 namespace {
 
-// A grid with shuffled vertex ids and tets, some tets dropped, and a few isolated vertices:
-// buckets of every size, empty ones included.
+// Renumbered at random, some tets dropped, three isolated vertices: buckets of every size,
+// empty ones included.
 TetMesh shuffled_grid(unsigned seed) {
-  std::mt19937 rng(seed);
-  const TetMesh grid = datasets::make_structured_grid(5, 4, 3, 1.0);
-  std::vector<index_t> perm(grid.points.size() + 3);
-  std::iota(perm.begin(), perm.end(), 0);
-  std::shuffle(perm.begin(), perm.end(), rng);
-  TetMesh m;
-  m.points.assign(perm.size(), Vec3(9, 9, 9));
-  for (std::size_t v = 0; v < grid.points.size(); ++v) m.points[perm[v]] = grid.points[v];
-  for (Tet t : grid.tets) {
-    if (rng() % 5 == 0) continue;
-    for (index_t& v : t) v = perm[v];
-    m.tets.push_back(t);
-  }
-  std::shuffle(m.tets.begin(), m.tets.end(), rng);
-  return m;
+  return test::shuffled_mesh(datasets::make_structured_grid(5, 4, 3, 1.0), seed, 0.8, 3);
 }
 
 TEST(MeshEdges, MatchesABruteForceSetOfEdges) {

@@ -9,32 +9,16 @@
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/tet_adjacency.h"
+#include "support/shuffled_mesh.h"
 
 namespace hexflow {
 namespace {
 
-// A structured grid with shuffled vertex ids, shuffled tets, rotated tet vertex lists (even
-// permutations keep the orientation) and a random fraction of tets removed (creating borders).
+// A structured grid renumbered at random with a fraction of its tets removed (borders).
 TetMesh random_mesh(unsigned seed, double keep) {
-  std::mt19937 rng(seed);
-  TetMesh grid = datasets::make_structured_grid(4, 3, 3, 1.0, Vec3::Zero(),
-                                                seed % 2 ? datasets::CubeSplit::Kuhn6 : datasets::CubeSplit::Alternating5);
-  std::vector<index_t> perm(grid.points.size());
-  std::iota(perm.begin(), perm.end(), 0);
-  std::shuffle(perm.begin(), perm.end(), rng);
-  TetMesh m;
-  m.points.resize(grid.points.size());
-  for (std::size_t v = 0; v < perm.size(); ++v) m.points[perm[v]] = grid.points[v];
-  std::uniform_real_distribution<double> u(0, 1);
-  for (Tet t : grid.tets) {
-    if (u(rng) > keep) continue;
-    for (index_t& v : t) v = perm[v];
-    const int r = int(rng() % 3);  // cyclic rotation of the last three: even permutation
-    for (int k = 0; k < r; ++k) t = {t[0], t[2], t[3], t[1]};
-    m.tets.push_back(t);
-  }
-  std::shuffle(m.tets.begin(), m.tets.end(), rng);
-  return m;
+  return test::shuffled_mesh(datasets::make_structured_grid(4, 3, 3, 1.0, Vec3::Zero(),
+                                                            seed % 2 ? datasets::CubeSplit::Kuhn6 : datasets::CubeSplit::Alternating5),
+                             seed, keep);
 }
 
 std::array<index_t, 3> sorted_facet(const TetMesh& m, FacetId f) {

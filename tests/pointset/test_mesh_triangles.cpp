@@ -3,32 +3,18 @@
 
 #include <algorithm>
 #include <map>
-#include <numeric>
-#include <random>
 
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/kernels/pointset/mesh_triangles.h"
+#include "support/shuffled_mesh.h"
 
 namespace hexflow::test {
 namespace {
 
 TEST(MeshTriangles, MatchBruteForceFacetsWithTheirEdges) {
-  // Shuffled vertex ids and tets: the facets' local orders differ from their global orders.
-  std::mt19937 rng(5);
-  const TetMesh grid = datasets::make_structured_grid(4, 3, 3, 1.0, Vec3::Zero(), datasets::CubeSplit::Alternating5);
-  std::vector<index_t> perm(grid.points.size());
-  std::iota(perm.begin(), perm.end(), 0);
-  std::shuffle(perm.begin(), perm.end(), rng);
-  TetMesh m;
-  m.points.resize(grid.points.size());
-  for (std::size_t v = 0; v < perm.size(); ++v) m.points[perm[v]] = grid.points[v];
-  for (Tet t : grid.tets) {
-    for (index_t& v : t) v = perm[v];
-    m.tets.push_back(t);
-  }
-  std::shuffle(m.tets.begin(), m.tets.end(), rng);
-
+  // Renumbered at random: the facets' local orders differ from their global orders.
+  const TetMesh m = shuffled_mesh(datasets::make_structured_grid(4, 3, 3, 1.0, Vec3::Zero(), datasets::CubeSplit::Alternating5), 5);
   const TetAdjacency adj = build_tet_adjacency(m);
   const MeshEdges edges = build_mesh_edges(m);
   const kernels::MeshTriangles tris = kernels::build_mesh_triangles(m, adj, edges);
