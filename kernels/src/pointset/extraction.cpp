@@ -29,9 +29,9 @@ struct TetMap {
 
 class Extractor {
  public:
-  Extractor(const TetMesh& mesh, const TetAdjacency& adj, const MeshEdges& edges, const std::vector<EdgeId>& tet_edges,
+  Extractor(const TetMesh& mesh, const TetAdjacency& adj, const MeshEdges& edges,
             const Parameterization& p, const ExtractionParams& params)
-      : mesh_(mesh), adj_(adj), edges_(edges), tet_edges_(tet_edges), p_(p), params_(params) {}
+      : mesh_(mesh), adj_(adj), edges_(edges), p_(p), params_(params) {}
 
   // Candidates of tet t: calls emit(position, flags) in lattice order; returns a status.
   enum class Status { Ok, Degenerate, Oversized };
@@ -118,7 +118,7 @@ class Extractor {
         m.corner[static_cast<std::size_t>(k)] = p_.u[vo];
         continue;
       }
-      const EdgeId e = tet_edges_[6 * t + std::size_t{kTetLocalEdge[o][k]}];
+      const EdgeId e = edges_.tet_edge[6 * t + std::size_t{kTetLocalEdge[o][k]}];
       const CubeRotation r = rotation_from(edges_, p_.transport.rotation, e, vo);
       const IVec3& te = p_.translation[e];
       Vec3 tov(te[0], te[1], te[2]);
@@ -133,7 +133,6 @@ class Extractor {
   const TetMesh& mesh_;
   const TetAdjacency& adj_;
   const MeshEdges& edges_;
-  const std::vector<EdgeId>& tet_edges_;
   const Parameterization& p_;
   const ExtractionParams& params_;
 };
@@ -145,8 +144,7 @@ PointSet extract_points(const TetMesh& mesh, const TetAdjacency& adjacency, cons
   const std::size_t nt = mesh.tets.size();
   HEXFLOW_ASSERT(param.singular_facets.size() == nt && param.u.size() == mesh.points.size());
   HEXFLOW_ASSERT(edges.tet_edge.size() == 6 * nt);
-  const std::vector<EdgeId>& tet_edges = edges.tet_edge;
-  const Extractor ex(mesh, adjacency, edges, tet_edges, param, params);
+  const Extractor ex(mesh, adjacency, edges, param, params);
   PointSet out;
 
   // Pass 1: candidates per tet; pass 2 writes them at their prefix offsets.
