@@ -18,15 +18,6 @@ namespace hexflow {
 
 using Range = oneapi::tbb::blocked_range<std::size_t>;
 
-EdgeId MeshEdges::find(VertId a, VertId b) const {
-  if (a > b) std::swap(a, b);
-  if (std::size_t{a} + 1 >= lo_ptr.size()) return kInvalid;
-  const auto first = edges.begin() + lo_ptr[a], last = edges.begin() + lo_ptr[a + 1];
-  const std::array<VertId, 2> key = {a, b};
-  const auto it = std::lower_bound(first, last, key);
-  return it != last && *it == key ? static_cast<EdgeId>(it - edges.begin()) : kInvalid;
-}
-
 namespace detail {
 
 namespace {
@@ -120,15 +111,7 @@ EdgeBuckets unique_edges_by_lo(const TetMesh& mesh, std::vector<EdgeId>* tet_edg
 }
 
 double mean_edge_length(const EdgeBuckets& e, const std::vector<Vec3>& points) {
-  if (e.hi.empty()) return 0.0;
-  const std::size_t nv = e.lo_ptr.size() - 1;
-  // Per vertex, then the vertices in order: the sum's shape depends on the mesh alone.
-  const double sum = deterministic_sum(nv, 0.0, [&](std::size_t v) {
-    double s = 0;
-    for (index_t k = e.lo_ptr[v]; k != e.lo_ptr[v + 1]; ++k) s += (points[v] - points[e.hi[k]]).norm();
-    return s;
-  });
-  return sum / static_cast<double>(e.hi.size());
+  return mean_length_by_lo(e.lo_ptr, points, [&](index_t k) { return e.hi[k]; });
 }
 
 }  // namespace detail
@@ -172,14 +155,8 @@ MeshEdges build_mesh_edges(const TetMesh& mesh) {
 }
 
 double mean_edge_length(const MeshEdges& edges, std::span<const Vec3> points) {
-  if (edges.edges.empty()) return 0.0;
-  // Grouped exactly as detail::mean_edge_length: bitwise the same as average_edge_length(mesh).
-  const double sum = deterministic_sum(edges.lo_ptr.size() - 1, 0.0, [&](std::size_t v) {
-    double s = 0;
-    for (index_t k = edges.lo_ptr[v]; k != edges.lo_ptr[v + 1]; ++k) s += (points[v] - points[edges.edges[k][1]]).norm();
-    return s;
-  });
-  return sum / static_cast<double>(edges.edges.size());
+  // Summed as detail::mean_edge_length: bitwise the same as average_edge_length(mesh).
+  return detail::mean_length_by_lo(edges.lo_ptr, points, [&](index_t k) { return edges.edges[k][1]; });
 }
 
 }  // namespace hexflow

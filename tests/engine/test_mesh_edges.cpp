@@ -44,7 +44,7 @@ TEST(MeshEdges, MatchesABruteForceSetOfEdges) {
       std::sort(around[v].begin(), around[v].end());
       EXPECT_EQ(got, around[v]) << "vertex " << v;
     }
-    // find() and the per-tet ids agree with the list.
+    // The per-tet ids agree with the list.
     const std::vector<EdgeId>& ids = e.tet_edge;
     ASSERT_EQ(ids.size(), 6 * m.tets.size());
     for (std::size_t t = 0; t < m.tets.size(); ++t)
@@ -53,7 +53,6 @@ TEST(MeshEdges, MatchesABruteForceSetOfEdges) {
         const VertId a = m.tets[t][kTetEdges[k][0]], b = m.tets[t][kTetEdges[k][1]];
         EXPECT_EQ(ed, (std::array<VertId, 2>{std::min(a, b), std::max(a, b)}));
       }
-    EXPECT_EQ(e.find(m.tets[0][0], m.tets[0][0]), kInvalid);
     // The mean from the structure is bitwise the mesh's average edge length, and close to the
     // plain sum over the reference set.
     double sum = 0;
@@ -87,7 +86,7 @@ TEST(MeshEdges, EmptyMeshAndOutOfRangeVertex) {
   m.points = {{0, 0, 0}, {1, 0, 0}};
   const MeshEdges e = build_mesh_edges(m);
   EXPECT_TRUE(e.edges.empty());
-  EXPECT_EQ(e.find(0, 1), kInvalid);
+  EXPECT_TRUE(e.tet_edge.empty());
   EXPECT_EQ(average_edge_length(m), 0.0);
   // The buckets are per vertex: an index past the points must not be written through.
   m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};

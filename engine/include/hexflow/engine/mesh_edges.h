@@ -18,9 +18,6 @@ struct MeshEdges {
   std::vector<EdgeId> tet_edge;              ///< 6 #T: the edge ids of each tet, in kTetEdges order
 
   index_t num_edges() const { return static_cast<index_t>(edges.size()); }
-  /// Id of edge {a, b}, or kInvalid if it is not an edge (binary search among the edges whose
-  /// smaller end is min(a, b): O(log valence)).
-  EdgeId find(VertId a, VertId b) const;
   /// The other end of edge e seen from v.
   VertId other(EdgeId e, VertId v) const { return edges[e][0] == v ? edges[e][1] : edges[e][0]; }
 };
