@@ -32,10 +32,12 @@ add_executable(bm_recombine micro/bm_recombine.cpp)
 target_link_libraries(bm_recombine PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
 hexflow_set_warnings(bm_recombine)
 
-# hexflow-bench: the pipeline by thread count, and the paper's Table I beside ours.
-add_executable(hexflow-bench runners/hexflow_bench.cpp runners/paper_tables.cpp runners/svg_plot.cpp)
-target_link_libraries(hexflow-bench PRIVATE hexflow_cli hexflow::graph fmt::fmt CLI11::CLI11 TBB::tbb)
+# hexflow-bench: the pipeline by thread count, and the paper's Tables I and II beside ours.
+add_executable(hexflow-bench runners/hexflow_bench.cpp runners/paper_tables.cpp runners/pipeline_runs.cpp
+                             runners/svg_plot.cpp runners/table2.cpp)
+target_link_libraries(hexflow-bench PRIVATE hexflow_cli hexflow::graph hexflow::datasets fmt::fmt CLI11::CLI11 TBB::tbb)
 target_compile_definitions(hexflow-bench PRIVATE
   HEXFLOW_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets"
-  HEXFLOW_PAPER_TABLE1="${CMAKE_CURRENT_SOURCE_DIR}/paper/table1.csv")
+  HEXFLOW_PAPER_TABLE1="${CMAKE_CURRENT_SOURCE_DIR}/paper/table1.csv"
+  HEXFLOW_PAPER_TABLE2="${CMAKE_CURRENT_SOURCE_DIR}/paper/table2.csv")
 hexflow_set_warnings(hexflow-bench)

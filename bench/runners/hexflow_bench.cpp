@@ -1,22 +1,22 @@
 // hexflow-bench: whole-pipeline runners. `scaling` times every stage at 1..N threads (oneTBB
 // global_control) and prints time, speedup and parallel efficiency; `paper` meshes the paper's
 // Table I models found in ../shared/datasets at the paper's output size and prints our row
-// beside the paper's. Both write CSV and an SVG plot on request.
+// beside the paper's; `table2` does the same for Table II's rows on inputs of their size
+// (table2.h). All write CSV and an SVG plot on request.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/info.h>
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "hexflow/graph/pipeline.h"
 #include "paper_tables.h"
+#include "pipeline_runs.h"
+#include "table2.h"
 #include "hexflow/reports.h"
 #include "svg_plot.h"
 
@@ -24,28 +24,10 @@ namespace {
 using namespace hexflow;
 namespace fs = std::filesystem;
 
-constexpr std::array<const char*, 8> kPaperColumns = {"tet_input", "frame_field", "curl_correction", "pgp",
-                                                      "pointset",  "refine",      "tet2hex",         "total"};
-
-std::array<double, 8> paper_times(const apps::PaperRow& r) {
-  return {r.tet_input, r.frame_field, r.curl_correction, r.pgp, r.pointset, r.refine, r.tet2hex, r.total};
-}
-
-graph::PipelineResult run_once(const fs::path& input, double size, int threads, double surface_edge = 0) {
-  oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-  graph::PipelineOptions o;
-  o.size = size;
-  o.input.surface_target_edge = surface_edge;
-  return graph::run_pipeline(input, o);  // no output file: the timings are the method's
-}
-
-void write_text(const std::string& path, const std::string& text) {
-  if (path.empty()) return;
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw OutputError(path + ": cannot write");
-  std::cout << "wrote " << path << "\n";
-}
+using bench::kPaperColumns;
+using bench::paper_times;
+using bench::run_once;
+using bench::write_text;
 
 int scaling(const fs::path& input, double size, std::vector<int> threads, int repeat, const std::string& csv,
             const std::string& svg) {
@@ -158,7 +140,7 @@ int paper(const fs::path& datasets, const fs::path& table, std::vector<std::stri
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"hexflow-bench: scaling by thread count, and the paper's Table I side by side", "hexflow-bench"};
+  CLI::App app{"hexflow-bench: scaling by thread count, and the paper's Tables I and II side by side", "hexflow-bench"};
   app.require_subcommand(1);
   auto* sc = app.add_subcommand("scaling", "Time every stage of the pipeline at several thread counts");
   std::string input, csv, svg, datasets = HEXFLOW_SHARED_DATASETS, table = HEXFLOW_PAPER_TABLE1;
@@ -179,9 +161,22 @@ int main(int argc, char** argv) {
   pc->add_option("--model", only, "Only these models (repeatable)");
   pc->add_option("--csv", csv, "Write both rows per model");
   pc->add_option("--svg", svg, "Write the total-time plot");
+  auto* t2 = app.add_subcommand("table2", "Mesh an input of each Table II row's size (the model where the datasets "
+                                          "folder has it, else a catalog CAD part), print ours and the paper's rows");
+  bench::Table2Options t2o;
+  t2o.datasets = HEXFLOW_SHARED_DATASETS;
+  t2o.table = HEXFLOW_PAPER_TABLE2;
+  t2->add_option("--datasets", t2o.datasets, "Folder of the .off models (default ../shared/datasets)");
+  t2->add_option("--table", t2o.table, "The paper's Table II as CSV (default bench/paper/table2.csv)");
+  t2->add_option("--work", t2o.work, "Keep the generated input meshes here and reuse them (default: a temporary folder)");
+  t2->add_option("--model", t2o.only, "Only these rows (repeatable)");
+  t2->add_option("--max-tets", t2o.max_tets, "Skip rows with more input tets");
+  t2->add_option("--csv", t2o.csv, "Write both rows per model");
+  t2->add_option("--svg", t2o.svg, "Write the time-per-tet plot");
   try {
     app.parse(argc, argv);
     if (sc->parsed()) return scaling(input, size, threads, repeat, csv, svg);
+    if (t2->parsed()) return bench::run_table2(t2o);
     return paper(datasets, table, only, csv, svg);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);

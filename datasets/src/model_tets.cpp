@@ -55,35 +55,25 @@ double size_for_tets(double volume, std::size_t tets) {
   return std::cbrt(volume / (kTetVolumeFactor * double(tets)));
 }
 
-ModelTets make_model_tets(std::string_view name, const ModelTetsParams& params) {
-  ModelTets out;
-  if (params.target_tets == 0) {
-    const double size = params.size > 0 ? params.size : [&] {
-      for (const auto& m : all_models())
-        if (m.name == name) return m.default_size;
-      return 0.0;  // unknown: make_model throws
-    }();
-    Meshed m = mesh_at(name, size, params.radius_edge_ratio);
-    out.runs.push_back({size, m.mesh.tets.size()});
-    out.model = std::move(m.model);
-    out.mesh = std::move(m.mesh);
-    out.size = size;
-    return out;
-  }
+namespace {
 
+// The size search of make_model_tets and make_surface_tets: `mesh_at(size)` gives the surface
+// meshed at that size (a catalog model regenerated, or a fixed surface tetrahedralized).
+template <class MeshAt>
+ModelTets search_size(const std::string& what, double volume, const ModelTetsParams& params, MeshAt mesh_at) {
+  ModelTets out;
   const std::size_t target = params.target_tets;
-  const double volume = make_model(name, 0).reference_volume;  // also validates the name
   double size = size_for_tets(volume, target);
   if (target > kProxyThreshold) {
     const double proxy = size_for_tets(volume, kProxyTets);
-    const std::size_t n = mesh_at(name, proxy, params.radius_edge_ratio).mesh.tets.size();
+    const std::size_t n = mesh_at(proxy).mesh.tets.size();
     out.runs.push_back({proxy, n});
     size = corrected_size(out.runs, target);
   }
   std::optional<Meshed> best;
   double best_miss = 0;
   for (int run = 0; run < params.max_runs; ++run) {
-    Meshed m = mesh_at(name, size, params.radius_edge_ratio);
+    Meshed m = mesh_at(size);
     const std::size_t n = m.mesh.tets.size();
     out.runs.push_back({size, n});
     const double miss = relative_miss(n, target);
@@ -96,13 +86,59 @@ ModelTets make_model_tets(std::string_view name, const ModelTetsParams& params) 
     size = corrected_size(out.runs, target);
   }
   if (best_miss > params.accept_tolerance)
-    throw GeometryError("model '" + std::string(name) + "': no size gives " + std::to_string(target) +
-                        " tets within " + std::to_string(int(100 * params.accept_tolerance)) + "% (closest: " +
+    throw GeometryError(what + ": no size gives " + std::to_string(target) + " tets within " +
+                        std::to_string(int(100 * params.accept_tolerance)) + "% (closest: " +
                         std::to_string(best->mesh.tets.size()) + " tets at size " + std::to_string(out.size) +
                         "; the surface alone may need more tets)");
   out.model = std::move(best->model);
   out.mesh = std::move(best->mesh);
   return out;
+}
+
+}  // namespace
+
+ModelTets make_model_tets(std::string_view name, const ModelTetsParams& params) {
+  if (params.target_tets == 0) {
+    ModelTets out;
+    const double size = params.size > 0 ? params.size : [&] {
+      for (const auto& m : all_models())
+        if (m.name == name) return m.default_size;
+      return 0.0;  // unknown: make_model throws
+    }();
+    Meshed m = mesh_at(name, size, params.radius_edge_ratio);
+    out.runs.push_back({size, m.mesh.tets.size()});
+    out.model = std::move(m.model);
+    out.mesh = std::move(m.mesh);
+    out.size = size;
+    return out;
+  }
+  const double volume = make_model(name, 0).reference_volume;  // also validates the name
+  return search_size("model '" + std::string(name) + "'", volume, params,
+                     [&](double size) { return mesh_at(name, size, params.radius_edge_ratio); });
+}
+
+ModelTets make_surface_tets(const TriSurface& surface, const ModelTetsParams& params) {
+  const SurfaceCheck check = check_surface(surface);
+  if (!check.is_closed_solid_boundary()) throw GeometryError("the surface does not bound a solid: " + check.first_problem());
+  if (!(check.signed_volume > 0)) throw GeometryError("the surface is oriented inwards (negative volume)");
+  const ModelSurface model{surface, check.signed_volume, std::nan(""), check.signed_volume, 0};
+  auto at = [&](double size) {
+    kernels::TetrahedralizeParams p;
+    p.target_edge = size;
+    p.radius_edge_ratio = params.radius_edge_ratio;
+    return Meshed{model, kernels::tetrahedralize_surface(surface, p).mesh};
+  };
+  if (params.target_tets == 0) {
+    ModelTets out;
+    const double size = params.size > 0 ? params.size : average_edge_length(surface);
+    Meshed m = at(size);
+    out.runs.push_back({size, m.mesh.tets.size()});
+    out.model = std::move(m.model);
+    out.mesh = std::move(m.mesh);
+    out.size = size;
+    return out;
+  }
+  return search_size("the surface", check.signed_volume, params, at);
 }
 
 }  // namespace hexflow::datasets

@@ -21,3 +21,12 @@ hexflow_set_warnings(test_determinism)
 hexflow_pch_reuse(test_determinism hexflow_test_support)
 gtest_discover_tests(test_determinism TEST_FILTER "*/lblock" DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
 gtest_discover_tests(test_determinism TEST_FILTER "*-*/lblock" DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 LABELS models)
+
+# hexflow-bench table2's plan and runs (the runner's sources; bench/ itself is optional).
+set(_runners ${PROJECT_SOURCE_DIR}/bench/runners)
+hexflow_add_test(test_bench_runners test_table2.cpp ${_runners}/paper_tables.cpp ${_runners}/pipeline_runs.cpp
+                 ${_runners}/svg_plot.cpp ${_runners}/table2.cpp)
+target_include_directories(test_bench_runners PRIVATE ${_runners})
+target_link_libraries(test_bench_runners PRIVATE hexflow_cli hexflow::graph hexflow::datasets fmt::fmt TBB::tbb)
+target_compile_definitions(test_bench_runners PRIVATE
+  HEXFLOW_PAPER_TABLE2="${PROJECT_SOURCE_DIR}/bench/paper/table2.csv")

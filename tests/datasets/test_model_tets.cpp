@@ -72,6 +72,37 @@ TEST(ModelTets, EngineBlockReachesTwentyThousandTetsWithItsBoresAndTunnel) {
   EXPECT_EQ(find_self_intersections(s).count, 0u);
 }
 
+// A given surface (as a file's would be) at a target count: the same search on its own volume,
+// the surface kept (the same enclosed volume), deterministic.
+TEST(SurfaceTets, CountIsWithinTwentyPercentOnTheGivenSurface) {
+  const datasets::ModelSurface cyl = datasets::make_model("cylinder", 0.5);
+  datasets::ModelTetsParams p;
+  p.target_tets = 20000;
+  const datasets::ModelTets r = datasets::make_surface_tets(cyl.surface, p);
+  EXPECT_NEAR(double(r.mesh.tets.size()), 20000.0, 0.2 * 20000) << r.runs.size() << " runs, size " << r.size;
+  EXPECT_EQ(r.model.surface.tris, cyl.surface.tris);
+  EXPECT_NEAR(r.model.reference_volume, enclosed_volume(cyl.surface), 1e-12);
+  expect_valid_tets(r, "cylinder surface 20000");
+  EXPECT_EQ(datasets::make_surface_tets(cyl.surface, p).mesh.tets, r.mesh.tets);
+  // Without a target: one run at the given size.
+  datasets::ModelTetsParams q;
+  q.size = 0.4;
+  const datasets::ModelTets one = datasets::make_surface_tets(cyl.surface, q);
+  EXPECT_EQ(one.runs.size(), 1u);
+  EXPECT_EQ(one.runs[0].tets, one.mesh.tets.size());
+}
+
+TEST(SurfaceTets, RejectsAnOpenOrInvertedSurface) {
+  TriSurface open = datasets::make_model("box", 0.5).surface;
+  open.tris.pop_back();
+  datasets::ModelTetsParams p;
+  p.target_tets = 1000;
+  EXPECT_THROW(datasets::make_surface_tets(open, p), GeometryError);
+  TriSurface inverted = datasets::make_model("box", 0.5).surface;
+  for (Tri& t : inverted.tris) std::swap(t[1], t[2]);
+  EXPECT_THROW(datasets::make_surface_tets(inverted, p), GeometryError);
+}
+
 TEST(ModelTets, InitialSizeFollowsTheVolume) {
   EXPECT_NEAR(datasets::size_for_tets(8, 1000), 2 * datasets::size_for_tets(1, 1000), 1e-12);
   EXPECT_NEAR(datasets::size_for_tets(1, 8000), datasets::size_for_tets(1, 1000) / 2, 1e-12);

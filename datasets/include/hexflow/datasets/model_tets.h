@@ -50,4 +50,11 @@ double size_for_tets(double volume, std::size_t tets);
 /// Throws UsageError (unknown model), GeometryError (target not reached), InternalError.
 ModelTets make_model_tets(std::string_view name, const ModelTetsParams& params);
 
+/// The same for a given closed surface (a file's), tetrahedralized as it is (TetGen splits its
+/// triangles only where the size asks for it): at params.size (<= 0: the surface's average
+/// edge), or with target_tets > 0 by the same size search, on the surface's enclosed volume.
+/// `model` holds the surface and that volume (no exact area). Throws GeometryError if the
+/// surface does not bound a solid or the target is not reached.
+ModelTets make_surface_tets(const TriSurface& surface, const ModelTetsParams& params);
+
 }  // namespace hexflow::datasets
