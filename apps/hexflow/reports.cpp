@@ -55,6 +55,7 @@ nlohmann::json remesh_json(const kernels::RemeshResult& r) {
           {"refinement_points", r.refinement_points},
           {"repair_points", r.repair_points},
           {"repaired_defects", r.repaired_defects},
+          {"repair_rounds", r.repair_rounds},
           {"degenerate_flips", r.degenerate_flips},
           {"unused_seeds", r.unused_seeds},
           {"rounds", r.rounds},

@@ -62,21 +62,49 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The tet-count search may miss by more than make_model_tets accepts on parts whose count jumps
+// with the size (the gear just above its largest voxel): the row reports the count it got.
+constexpr double kAcceptedMiss = 0.5;
+// The stand-in used when a part's generator cannot reach a row's count at all: the one whose
+// count follows the size from 20 k to 10 M+ tets.
+constexpr const char* kFallbackPart = "engine_block";
+
+struct RowInput {
+  TetMesh mesh;
+  std::string model;  ///< the catalog part or datasets file used (the fallback part if it took over)
+  fs::path file;      ///< where the mesh is written
+};
+
 // The row's input mesh, generated (and written to `file`) or read back from an earlier run.
-TetMesh input_mesh(const Table2Input& in, const fs::path& file, bool reuse) {
+RowInput input_mesh(const Table2Input& in, const fs::path& file, bool reuse) {
+  const std::string label = in.from_datasets ? fs::path(in.model).filename().string() : in.model;
+  const fs::path fallback_file = fs::path(file).replace_extension(std::string(".") + kFallbackPart + ".mesh");
   if (reuse && fs::exists(file)) {
     std::cerr << in.row << ": reusing " << file.string() << "\n";
-    return to_tet_mesh(io::read_volume(file).mesh);
+    return {to_tet_mesh(io::read_volume(file).mesh), label, file};
+  }
+  if (reuse && fs::exists(fallback_file)) {
+    std::cerr << in.row << ": reusing " << fallback_file.string() << "\n";
+    return {to_tet_mesh(io::read_volume(fallback_file).mesh), kFallbackPart, fallback_file};
   }
   const auto t0 = std::chrono::steady_clock::now();
   datasets::ModelTetsParams p;
   p.target_tets = in.input_tets;
-  datasets::ModelTets m = in.from_datasets ? datasets::make_surface_tets(io::read_surface(in.model), p)
-                                           : datasets::make_model_tets(in.model, p);
-  io::write_volume(file, to_hexdom(m.mesh), {.overwrite = true});
-  std::cerr << fmt::format("{}: {} tets of {} in {} TetGen runs, {:.1f} s\n", in.row, m.mesh.tets.size(), in.model,
-                           m.runs.size(), seconds_since(t0));
-  return std::move(m.mesh);
+  p.accept_tolerance = kAcceptedMiss;
+  RowInput out;
+  if (in.from_datasets) {
+    out = {datasets::make_surface_tets(io::read_surface(in.model), p).mesh, label, file};
+  } else {
+    try {
+      out = {datasets::make_model_tets(in.model, p).mesh, label, file};
+    } catch (const GeometryError& e) {
+      std::cerr << in.row << ": " << e.what() << "; the " << kFallbackPart << " stands in\n";
+      out = {datasets::make_model_tets(kFallbackPart, p).mesh, kFallbackPart, fallback_file};
+    }
+  }
+  io::write_volume(out.file, to_hexdom(out.mesh), {.overwrite = true});
+  std::cerr << fmt::format("{}: {} tets of {}, {:.1f} s\n", in.row, out.mesh.tets.size(), out.model, seconds_since(t0));
+  return out;
 }
 
 }  // namespace
@@ -130,7 +158,7 @@ int run_table2(const Table2Options& o) {
       std::cerr << in.row << ": " << in.input_tets << " input tets, above --max-tets: skipped\n";
       continue;
     }
-    const std::string label = in.from_datasets ? fs::path(in.model).stem().string() + ".off" : in.model;
+    std::string label = in.from_datasets ? fs::path(in.model).filename().string() : in.model;
     auto line = [&](const char* src, const std::string& input, double tets, double vert, double hnbr, double hvol,
                     double qa, double qs, double total, double speedup) {
       std::cout << fmt::format(fmt::runtime(head), in.row, src, input, fmt::format("{:.0f}", tets),
@@ -143,9 +171,10 @@ int run_table2(const Table2Options& o) {
     };
     try {
       const fs::path file = work / fmt::format("{}-{}.mesh", in.slug, in.input_tets);
-      const TetMesh mesh = input_mesh(in, file, !o.work.empty());
-      const double h = std::cbrt(total_volume(mesh) / in.vert);
-      const graph::PipelineResult res = run_once(file, h, threads);
+      const RowInput input = input_mesh(in, file, !o.work.empty());
+      label = input.model;
+      const double h = std::cbrt(total_volume(input.mesh) / in.vert);
+      const graph::PipelineResult res = run_once(input.file, h, threads);
       const apps::PaperRow p = apps::paper_row(res);
       const double tets = static_cast<double>(res.input.mesh.tets.size());
       const PaperRow& r = in.paper;

@@ -6,7 +6,9 @@
 /// its README), else a catalog CAD part (the CSG parts in turn, in row order), tetrahedralized
 /// to the row's input tet count, then meshed to the row's output vertex count (hex edge
 /// h = cbrt(volume / #vert), as for Table I). The times per input tet compare; a stand-in's Hnbr
-/// and Hvol describe the stand-in, not the paper's part.
+/// and Hvol describe the stand-in, not the paper's part. The tet-count search accepts a miss of
+/// up to 50% (the row prints the count it got); where a part cannot get that close (the gear's
+/// count jumps with the size above its largest voxel), the engine block stands in.
 #pragma once
 #include <cstddef>
 #include <filesystem>

@@ -85,11 +85,15 @@ ModelTets search_size(const std::string& what, double volume, const ModelTetsPar
     if (best_miss <= params.search_tolerance) break;
     size = corrected_size(out.runs, target);
   }
-  if (best_miss > params.accept_tolerance)
+  if (best_miss > params.accept_tolerance) {
+    std::string tried;
+    for (const ModelTetsRun& r : out.runs)
+      tried += (tried.empty() ? "" : ", ") + std::to_string(r.tets) + " at " + std::to_string(r.size);
     throw GeometryError(what + ": no size gives " + std::to_string(target) + " tets within " +
                         std::to_string(int(100 * params.accept_tolerance)) + "% (closest: " +
                         std::to_string(best->mesh.tets.size()) + " tets at size " + std::to_string(out.size) +
-                        "; the surface alone may need more tets)");
+                        "; tried " + tried + "; the surface alone may need more tets)");
+  }
   out.model = std::move(best->model);
   out.mesh = std::move(best->mesh);
   return out;

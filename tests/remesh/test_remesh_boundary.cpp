@@ -243,13 +243,26 @@ TEST(RemeshBoundary, TubeWithoutWallPoints) {
   // This configuration exercises the manifold repair (35 points when written).
   EXPECT_GT(r.repair_points, 0u);
   EXPECT_GT(r.repaired_defects, 0u);
-  // Without repair rounds the same input cannot be made manifold: a clear error, no surface.
+  EXPECT_GT(r.repair_rounds, 0u);
+  EXPECT_LE(r.repair_rounds, r.rounds);
+  // Dense repairs from the first round (a point per defect facet): as valid, within epsilon.
+  const kernels::RemeshResult dense =
+      kernels::remesh_boundary({tube, pts, {}}, kernels::RemeshParams{.h = h, .dense_repairs_after = 0});
+  expect_valid_border(dense, "tube, dense repairs");
+  EXPECT_TRUE(dense.converged);
+  EXPECT_LE(dense.after.dist2, dense.epsilon);
+  EXPECT_GT(dense.repair_points, 0u);
+  EXPECT_NEAR(enclosed_volume(dense.border), enclosed_volume(tube), 0.05 * enclosed_volume(tube));
+  // Without repair rounds the same input cannot be made manifold: a clear error naming a place.
   try {
     kernels::remesh_boundary({tube, pts, {}}, kernels::RemeshParams{.h = h, .max_repair_rounds = 0});
     ADD_FAILURE() << "expected GeometryError";
   } catch (const GeometryError& e) {
     EXPECT_NE(std::string(e.what()).find("not manifold"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the first near ("), std::string::npos) << e.what();
   }
+  EXPECT_THROW(kernels::remesh_boundary({tube, pts, {}}, kernels::RemeshParams{.h = h, .dense_repairs_after = -1}),
+               GeometryError);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <optional>
 #include <cmath>
 #include <numeric>
+#include <cstdio>
 #include <string>
 
 #include "hexflow/engine/aabb_queries.h"
@@ -86,25 +87,33 @@ HausdorffDistances relative(double d1, double d2, double diagonal) {
 }
 
 // One repair point per manifold defect: the surface Delaunay ball centre of its restricted
-// facet with the largest ball (the one farthest from every seed), then a spacing filter.
+// facet with the largest ball (the one farthest from every seed), then a spacing filter. With
+// `every_facet`, the ball centres of all its facets are candidates (a defect that keeps coming
+// back needs the spot sampled more densely than one point per round does).
 std::vector<Vec3> repair_points(const RestrictedDelaunay& rdt, const std::vector<Vec3>& seeds,
                                 const std::vector<detail::ManifoldDefect>& defects, const SolidClassifier& solid,
-                                double min_radius, double spacing) {
+                                double min_radius, double spacing, bool every_facet) {
   struct Candidate {
     double radius;
     std::size_t order;
     Vec3 point;
   };
-  std::vector<Candidate> cand(defects.size());
+  std::vector<std::size_t> first(defects.size() + 1, 0);
+  for (std::size_t d = 0; d < defects.size(); ++d) first[d + 1] = first[d] + (every_facet ? defects[d].tris.size() : 1);
+  std::vector<Candidate> cand(first.back());
   oneapi::tbb::parallel_for(std::size_t{0}, defects.size(), [&](std::size_t d) {
-    Candidate best{-1, d, Vec3::Zero()};
-    for (index_t t : defects[d].tris) {
+    Candidate best{-1, first[d], Vec3::Zero()};
+    for (std::size_t k = 0; k < defects[d].tris.size(); ++k) {
+      const index_t t = defects[d].tris[k];
       const Vec3 x = detail::dual_crossing(rdt, t, solid);
       double r = std::numeric_limits<double>::infinity();
       for (index_t v : rdt.tris[t]) r = std::min(r, (x - seeds[v]).norm());
-      if (r > best.radius) best = {r, d, x};
+      if (every_facet)
+        cand[first[d] + k] = {r, first[d] + k, x};
+      else if (r > best.radius)
+        best = {r, first[d], x};
     }
-    cand[d] = best;
+    if (!every_facet) cand[first[d]] = best;
   });
   std::sort(cand.begin(), cand.end(), [](const Candidate& a, const Candidate& b) {
     return a.radius != b.radius ? a.radius > b.radius : a.order < b.order;
@@ -117,6 +126,20 @@ std::vector<Vec3> repair_points(const RestrictedDelaunay& rdt, const std::vector
     out.push_back(c.point);
   }
   return out;
+}
+
+// Where a manifold defect is, for the error message: the mean corner of its triangles.
+Vec3 defect_centre(const RestrictedDelaunay& rdt, const std::vector<Vec3>& seeds, const detail::ManifoldDefect& d) {
+  Vec3 c = Vec3::Zero();
+  for (index_t t : d.tris)
+    for (index_t v : rdt.tris[t]) c += seeds[v];
+  return c / (3.0 * static_cast<double>(std::max<std::size_t>(d.tris.size(), 1)));
+}
+
+std::string format_point(const Vec3& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+  return buf;
 }
 
 void validate_boundary(const TriSurface& boundary) {
@@ -139,7 +162,7 @@ void validate(const RemeshInput& in, const RemeshParams& p) {
   if (in.support && &in.support->boundary() != &in.boundary)
     throw GeometryError("the remesh support was built for another boundary");
   if (!(p.epsilon > 0) || !(p.batch_spacing > 0) || !(p.repair_spacing > 0) || p.max_rounds < 1 ||
-      p.max_repair_rounds < 0)
+      p.max_repair_rounds < 0 || p.dense_repairs_after < 0)
     throw GeometryError("remesh parameters must be positive (epsilon, batch_spacing, repair_spacing, max_rounds)");
 }
 }  // namespace
@@ -238,7 +261,8 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   // Last resort, when every far sample lies within epsilon/20 of a seed: a seed whose restricted
   // Voronoi cell crosses no Voronoi edge on dT has no facet, and a second seed that close does
   // not change that (david at 5000 points). Four points of dT around the sample, epsilon/4 away
-  // in the tangent plane of its input triangle, split that cell both ways.
+  // in the tangent plane of its input triangle, split that cell both ways; where all four are
+  // on seeds already (inserted by earlier rounds), epsilon/2 then epsilon away.
   auto split_orphan_cells = [&](const auto& far, double spacing) {
     std::size_t n = 0;
     detail::SpacingGrid grid(spacing);
@@ -252,12 +276,15 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
       if (!normal.allFinite()) continue;
       const Vec3 t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
       bool any = false;
-      for (const Vec3& dir : {t1, Vec3(-t1), t2, Vec3(-t2)}) {
-        const Vec3 q = solid.tree().closest_point(f.point + 0.25 * res.epsilon * dir).point;
-        if (!seed_grid.far_from_all(q, 0.05 * res.epsilon)) continue;
-        add_seed(q);
-        ++n;
-        any = true;
+      for (const double step : {0.25, 0.5, 1.0}) {
+        for (const Vec3& dir : {t1, Vec3(-t1), t2, Vec3(-t2)}) {
+          const Vec3 q = solid.tree().closest_point(f.point + step * res.epsilon * dir).point;
+          if (!seed_grid.far_from_all(q, 0.05 * res.epsilon)) continue;
+          add_seed(q);
+          ++n;
+          any = true;
+        }
+        if (any) break;
       }
       if (any) grid.insert(f.point);
     }
@@ -289,9 +316,14 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
       if (repair_rounds == params.max_repair_rounds)
         throw GeometryError("the restricted Delaunay surface is still not manifold after " +
                             std::to_string(repair_rounds) + " repair rounds (" + std::to_string(defects.size()) +
-                            " non-manifold edges or vertices; the boundary points are too sparse near thin parts "
-                            "or sharp features)");
-      const std::vector<Vec3> pts = repair_points(rdt, seeds, defects, solid, 1e-3 * res.h, params.repair_spacing * res.h);
+                            " non-manifold edges or vertices, the first near " + format_point(defect_centre(rdt, seeds, defects[0])) +
+                            "; the boundary points are too sparse near thin parts or sharp features)");
+      // Defects still there after dense_repairs_after rounds sit on features thinner than the
+      // spacing (a folded sliver of a coarse CAD surface: one point per round chased the
+      // defect along it for 128 rounds): every facet's point, a quarter of the spacing apart.
+      const bool escalate = repair_rounds >= params.dense_repairs_after;
+      const std::vector<Vec3> pts = repair_points(rdt, seeds, defects, solid, 1e-3 * res.h,
+                                                  (escalate ? 0.25 : 1.0) * params.repair_spacing * res.h, escalate);
       if (pts.empty())
         throw GeometryError("the restricted Delaunay surface has " + std::to_string(defects.size()) +
                             " non-manifold edges or vertices that no point insertion can repair");
@@ -299,6 +331,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
       res.repair_points += pts.size();
       res.repaired_defects += defects.size();
       ++repair_rounds;
+      res.repair_rounds = static_cast<std::size_t>(repair_rounds);
       continue;
     }
     if (to_border.max() <= res.epsilon && to_surface.max() <= res.epsilon) {

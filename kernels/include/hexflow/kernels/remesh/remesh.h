@@ -21,6 +21,10 @@ struct RemeshParams {
   double repair_spacing = 0.5;  ///< least distance between repair points added in one round, x h
   int max_rounds = 64;          ///< refinement rounds (each adds one batch)
   int max_repair_rounds = 128;  ///< rounds that insert points to make the surface manifold (thin parts need many)
+  /// Repair rounds after which a repair inserts the surface Delaunay ball centre of every facet
+  /// of a defect (a quarter of repair_spacing apart), not only of its largest one: defects left
+  /// after that many rounds sit on features thinner than the spacing.
+  int dense_repairs_after = 16;
 };
 
 namespace detail {
@@ -83,6 +87,7 @@ struct RemeshResult {
   std::size_t refinement_points = 0;  ///< dT samples added by Algorithm 1
   std::size_t repair_points = 0;      ///< points added to make the surface manifold
   std::size_t repaired_defects = 0;   ///< non-manifold edges/vertices met (summed over rounds)
+  std::size_t repair_rounds = 0;      ///< rounds that inserted repair points
   std::size_t degenerate_flips = 0;   ///< edge flips that removed zero-area triangles (collinear seeds)
   std::size_t unused_seeds = 0;       ///< seeds that are no border vertex (restricted cell empty)
   std::size_t samples = 0;            ///< size of the fixed sample set of dT
