@@ -138,6 +138,9 @@ std::vector<Table2Input> plan_table2(const std::vector<PaperRow>& rows, const fs
 
 int run_table2(const Table2Options& o) {
   const std::vector<Table2Input> plan = plan_table2(read_paper_table(o.table), o.datasets);
+  for (const std::string& name : o.only)  // a misspelt row would otherwise run nothing, silently
+    if (std::none_of(plan.begin(), plan.end(), [&](const Table2Input& in) { return in.row == name; }))
+      throw UsageError("--model '" + name + "': no row of " + o.table.string() + " has that name");
   std::optional<TempFolder> temp;
   if (o.work.empty()) temp.emplace();
   const fs::path work = o.work.empty() ? temp->path() : o.work;
@@ -165,7 +168,8 @@ int run_table2(const Table2Options& o) {
                                fmt::format("{:.0f}", vert), fmt::format("{:.2f}", hnbr), fmt::format("{:.2f}", hvol),
                                fmt::format("{:.2f}|{:.2f}", qa, qs), fmt::format("{:.2f}", total),
                                fmt::format("{:.2f}", total / tets * 1e6),
-                               speedup > 0 ? fmt::format("{:.1f}x", speedup) : std::string());
+                               speedup > 0 ? fmt::format("{:.1f}x", speedup) : std::string())
+                << std::flush;  // rows minutes apart: each readable (and kept) as soon as it is done
       csv += fmt::format("\"{}\",{},{},{:.0f},{:.0f},{:.2f},{:.2f},{:.3f},{:.3f},{:.3f},{:.3f}\n", in.row, src, input,
                          tets, vert, hnbr, hvol, qa, qs, total, total / tets * 1e6);
     };
@@ -189,7 +193,7 @@ int run_table2(const Table2Options& o) {
       theirs.y.push_back(paper_total / ptets * 1e6);
     } catch (const std::exception& e) {
       ++failed;
-      std::cout << fmt::format("{:<27} {:<8} {:<13} failed: {}\n", in.row, "hexflow", label, e.what());
+      std::cout << fmt::format("{:<27} {:<8} {:<13} failed: {}\n", in.row, "hexflow", label, e.what()) << std::flush;
     }
   }
   if (!names.empty())

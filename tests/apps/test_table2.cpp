@@ -62,6 +62,21 @@ TEST(Table2Plan, PublishedRowsGetTheirModelOrACatalogPartInTurn) {
   EXPECT_EQ(slug->slug, "cross_1");
 }
 
+TEST(Table2Run, UnknownRowNameIsAnError) {
+  test::TempDir dir;
+  test::write_file(dir / "t.csv", "model,vert,input_tets,t_total\nslab,300,4000,10\n");
+  bench::Table2Options o;
+  o.datasets = dir.path();
+  o.table = dir / "t.csv";
+  o.only = {"slab", "slba"};
+  try {
+    bench::run_table2(o);
+    ADD_FAILURE() << "expected UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("'slba'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Table2Plan, RowWithoutItsCountsIsAnError) {
   test::TempDir dir;
   test::write_file(dir / "t.csv", "model,vert,input_tets,t_total\npart,100,,5\n");
