@@ -99,26 +99,30 @@ ModelTets search_size(const std::string& what, double volume, const ModelTetsPar
   return out;
 }
 
+// One mesh at `size`, no search.
+template <class MeshAt>
+ModelTets one_run(double size, MeshAt mesh_at) {
+  ModelTets out;
+  Meshed m = mesh_at(size);
+  out.runs.push_back({size, m.mesh.tets.size()});
+  out.model = std::move(m.model);
+  out.mesh = std::move(m.mesh);
+  out.size = size;
+  return out;
+}
+
 }  // namespace
 
 ModelTets make_model_tets(std::string_view name, const ModelTetsParams& params) {
-  if (params.target_tets == 0) {
-    ModelTets out;
-    const double size = params.size > 0 ? params.size : [&] {
+  auto at = [&](double size) { return mesh_at(name, size, params.radius_edge_ratio); };
+  if (params.target_tets == 0)
+    return one_run(params.size > 0 ? params.size : [&] {
       for (const auto& m : all_models())
         if (m.name == name) return m.default_size;
       return 0.0;  // unknown: make_model throws
-    }();
-    Meshed m = mesh_at(name, size, params.radius_edge_ratio);
-    out.runs.push_back({size, m.mesh.tets.size()});
-    out.model = std::move(m.model);
-    out.mesh = std::move(m.mesh);
-    out.size = size;
-    return out;
-  }
+    }(), at);
   const double volume = make_model(name, 0).reference_volume;  // also validates the name
-  return search_size("model '" + std::string(name) + "'", volume, params,
-                     [&](double size) { return mesh_at(name, size, params.radius_edge_ratio); });
+  return search_size("model '" + std::string(name) + "'", volume, params, at);
 }
 
 ModelTets make_surface_tets(const TriSurface& surface, const ModelTetsParams& params) {
@@ -132,16 +136,7 @@ ModelTets make_surface_tets(const TriSurface& surface, const ModelTetsParams& pa
     p.radius_edge_ratio = params.radius_edge_ratio;
     return Meshed{model, kernels::tetrahedralize_surface(surface, p).mesh};
   };
-  if (params.target_tets == 0) {
-    ModelTets out;
-    const double size = params.size > 0 ? params.size : average_edge_length(surface);
-    Meshed m = at(size);
-    out.runs.push_back({size, m.mesh.tets.size()});
-    out.model = std::move(m.model);
-    out.mesh = std::move(m.mesh);
-    out.size = size;
-    return out;
-  }
+  if (params.target_tets == 0) return one_run(params.size > 0 ? params.size : average_edge_length(surface), at);
   return search_size("the surface", check.signed_volume, params, at);
 }
 
