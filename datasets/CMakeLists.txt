@@ -13,6 +13,7 @@ add_library(hexflow_datasets STATIC
   src/csg/sdf.cpp
   src/csg/parts.cpp
   src/csg/level_set_surface.cpp
+  src/csg/surface_cleanup.cpp
 )
 add_library(hexflow::datasets ALIAS hexflow_datasets)
 target_include_directories(hexflow_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -16,6 +16,7 @@
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include "csg/parts.h"
+#include "csg/surface_cleanup.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/engine/self_intersection.h"
@@ -34,6 +35,10 @@ constexpr double kHalfWidth = 3.0;
 constexpr double kJitter = 1e-6;
 /// Isovalues tried in turn, in voxels, when a surface fails its checks.
 constexpr std::array<double, 7> kIsoTries = {0, 0.02, -0.02, 0.05, -0.05, 0.1, -0.1};
+/// Slivers of the adaptive meshes (see remove_slivers): edges below a twentieth of a voxel,
+/// angles above 160 degrees.
+constexpr double kNeedleEdge = 0.05;
+constexpr double kCapAngle = 160;
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
@@ -249,6 +254,15 @@ CsgSurface make_csg_surface(std::string_view name, double size) {
     ++out.attempts;
     CsgSurface stats;
     TriSurface s = mesh_level_set(*grid, iso * out.voxel, out.adaptivity, stats);
+    if (out.adaptivity > 0) {
+      // Only the adaptive meshes have slivers worth the name (at adaptivity 0 the thinnest angle
+      // is above a degree), and the fine sizes keep their surfaces unchanged.
+      const csg::SliverCleanup c = csg::remove_slivers(s, kNeedleEdge * out.voxel, kCapAngle);
+      stats.collapsed_edges = c.collapsed_edges;
+      stats.flipped_edges = c.flipped_edges;
+      CsgSurface ignored;
+      s = canonical_surface(std::move(s.points), std::move(s.tris), ignored);
+    }
     jitter(s, kJitter * out.voxel);
     const std::string problem = surface_problem(s);
     if (problem.empty()) {
@@ -258,6 +272,8 @@ CsgSurface make_csg_surface(std::string_view name, double size) {
       out.vdb_triangles = stats.vdb_triangles;
       out.dropped_triangles = stats.dropped_triangles;
       out.welded_vertices = stats.welded_vertices;
+      out.collapsed_edges = stats.collapsed_edges;
+      out.flipped_edges = stats.flipped_edges;
       return out;
     }
     problems += (problems.empty() ? "" : "; ") + ("isovalue " + std::to_string(iso) + " voxel: " + problem);

@@ -56,11 +56,14 @@ struct CsgSurface {
   std::size_t vdb_triangles = 0;
   std::size_t dropped_triangles = 0;  ///< with a repeated vertex after welding
   std::size_t welded_vertices = 0;    ///< exact duplicate points merged
+  std::size_t collapsed_edges = 0;    ///< needle edges of an adaptive mesh collapsed
+  std::size_t flipped_edges = 0;      ///< cap triangles' longest edges flipped
 };
 
 /// Meshes part `name` with voxel min(size, max_voxel) (size <= 0: the part's default) and
 /// volumeToMesh adaptivity 0, or min(max_adaptivity, (size / voxel - 1) / 2) where size > max_voxel (flat
-/// regions merged into larger polygons, so that coarse sizes give coarse surfaces). Output is
+/// regions merged into larger polygons, so that coarse sizes give coarse surfaces; the slivers
+/// that merging leaves, needle edges and caps, are collapsed and flipped away). Output is
 /// deterministic (same bytes at any thread count). Throws UsageError for an unknown name,
 /// InternalError if no try gives a valid surface.
 CsgSurface make_csg_surface(std::string_view name, double size);
