@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "reports.h"
 #include "validators.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
@@ -24,6 +25,7 @@ struct FramesArgs {
 void write_report(const std::filesystem::path& path, const graph::FrameStage& s, double total, bool force) {
   const auto& f = s.field;
   const nlohmann::json j = {
+      {"ok", true},
       {"input", {{"vertices", s.input.mesh.points.size()}, {"tets", s.input.mesh.tets.size()},
                  {"from_surface", s.input.from_surface}}},
       {"frame_field",
@@ -48,7 +50,7 @@ int frames(const FramesArgs& a, Streams io) {
   graph::FrameStageOptions opt;
   opt.size = a.size;
   opt.size_field = a.size_field;
-  const graph::FrameStage s = graph::run_frame_stage(a.in, opt);
+  const graph::FrameStage s = reporting_failure(a.report, a.force, a.in, [&] { return graph::run_frame_stage(a.in, opt); });
   io::write_vtu(out, to_hexdom(s.input.mesh), io::WriteOptions{a.force},
                 graph::frame_field_vtu(s.field, s.input.mesh.tets.size()));
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

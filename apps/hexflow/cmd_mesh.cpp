@@ -100,7 +100,7 @@ int mesh(const MeshArgs& a, Streams io) {
     else
       progress.end(static_cast<int>(s), graph::stage_name(s), sec);
   };
-  const graph::PipelineResult r = graph::run_pipeline(a.in, o);
+  const graph::PipelineResult r = reporting_failure(a.report, a.force, a.in, [&] { return graph::run_pipeline(a.in, o); });
   if (!a.report.empty()) {
     io::AtomicFile file(a.report, a.force);
     file.write(pipeline_json(r, options_json(a)).dump(2) + "\n");

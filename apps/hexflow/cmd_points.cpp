@@ -37,7 +37,7 @@ int points(const PointsArgs& a, Streams io) {
   graph::FrameStageOptions fo;
   fo.size = a.size;
   fo.size_field = a.size_field;
-  const graph::FrameStage fs = graph::run_frame_stage(a.in, fo);
+  const graph::FrameStage fs = reporting_failure(a.report, a.force, a.in, [&] { return graph::run_frame_stage(a.in, fo); });
   graph::PointSetOptions po;
   po.gamma = a.gamma;
   po.curl_correction = !a.no_curl;
@@ -46,8 +46,9 @@ int points(const PointsArgs& a, Streams io) {
   po.curl_solver = a.curl_cgmn ? kernels::CurlSolver::Cgmn : kernels::CurlSolver::Cgls;
   po.compare_without_curl = !a.no_curl && !a.report.empty();  // the report gives both counts
   const kernels::FrameInput frames{fs.field.rotation, fs.field.size};
-  const graph::PointSetStage ps =
-      graph::run_point_set_stage(fs.input.mesh, fs.input.adjacency, frames, po);
+  const graph::PointSetStage ps = reporting_failure(a.report, a.force, a.in, [&] {
+    return graph::run_point_set_stage(fs.input.mesh, fs.input.adjacency, frames, po);
+  });
   if (vtu)
     graph::write_point_set_vtu(out, ps.points, a.force);
   else
@@ -55,6 +56,7 @@ int points(const PointsArgs& a, Streams io) {
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.report.empty()) {
     nlohmann::json j = point_set_json(ps);
+    j["ok"] = true;
     j["input"] = {{"vertices", fs.input.mesh.points.size()}, {"tets", fs.input.mesh.tets.size()}};
     j["curl_correction"]["tolerance"] = a.curl_tolerance;
     j["singularities"]["pgp_singular_tets_without_curl_correction"] =

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "reports.h"
 #include "validators.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
@@ -36,6 +37,7 @@ void write_report(const std::filesystem::path& path, const graph::RecombineStage
   nlohmann::json candidates = by_type(st.candidates);
   candidates.erase("tetrahedra");
   const nlohmann::json j = {
+      {"ok", true},
       {"input", {{"vertices", s.input.mesh.points.size()}, {"tets", s.input.mesh.tets.size()}}},
       {"cells", by_type(st.cells)},
       {"candidates", candidates},
@@ -67,7 +69,8 @@ int recombine(const RecombineArgs& a, Streams io) {
   opt.params.prisms = !a.no_prisms;
   opt.params.pyramids = !a.no_pyramids;
   opt.params.max_angle_deviation_deg = a.max_angle;
-  const graph::RecombineStage s = graph::run_recombine_stage(a.in, opt);
+  const graph::RecombineStage s =
+      reporting_failure(a.report, a.force, a.in, [&] { return graph::run_recombine_stage(a.in, opt); });
   io::write_volume(out, s.result.mesh, io::WriteOptions{a.force});
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.report.empty()) write_report(a.report, s, total, a.force);

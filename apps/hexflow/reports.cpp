@@ -2,6 +2,8 @@
 
 #include <oneapi/tbb/global_control.h>
 
+#include "hexflow/engine/io/atomic_file.h"
+
 namespace hexflow::apps {
 
 nlohmann::json point_set_json(const graph::PointSetStage& s) {
@@ -161,6 +163,7 @@ PaperRow paper_row(const graph::PipelineResult& r) {
 
 nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::json& options) {
   nlohmann::json j;
+  j["ok"] = true;
   const PaperRow row = paper_row(r);
   const auto& st = r.recombined.stats;
   auto cells = [&](CellType t) { return st.cells[static_cast<std::size_t>(t)]; };
@@ -215,6 +218,17 @@ nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::jso
   j["recombination"]["candidates"] = r.candidates;
   j["check"] = check_json(r.check);
   return j;
+}
+
+void write_failure_report(const std::filesystem::path& path, bool force, const std::string& input,
+                          const std::string& error) noexcept {
+  try {
+    const nlohmann::json j = {{"ok", false}, {"input", input}, {"error", error}};
+    io::AtomicFile file(path, force);
+    file.write(j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    file.commit();
+  } catch (...) {
+  }
 }
 
 }  // namespace hexflow::apps

@@ -2,6 +2,10 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include <exception>
+#include <filesystem>
+#include <string>
+
 #include "hexflow/graph/check_stage.h"
 #include "hexflow/graph/pipeline.h"
 #include "hexflow/graph/pointset_stage.h"
@@ -30,5 +34,24 @@ PaperRow paper_row(const graph::PipelineResult& r);
 /// The whole pipeline: the keys of issue 8 (input, output, hausdorff, singular_tets, timings_s
 /// in the paper's columns, peak_memory_bytes, threads, options), then every stage's details.
 nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::json& options);
+
+/// The report of a run that failed: {"ok": false, "input", "error": the one-line message}, so
+/// that a script reading the report never takes an older run's file for this one's (every
+/// report of a run that worked has "ok": true). Errors writing it are swallowed: the run's own
+/// error is the one to report.
+void write_failure_report(const std::filesystem::path& path, bool force, const std::string& input,
+                          const std::string& error) noexcept;
+
+/// body(), writing the failure report if it throws and a report was asked for. Called after the
+/// report's path was checked writable, so that it never replaces a file the user did not give up.
+template <class F>
+auto reporting_failure(const std::string& report, bool force, const std::string& input, F&& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    if (!report.empty()) write_failure_report(report, force, input, e.what());
+    throw;
+  }
+}
 
 }  // namespace hexflow::apps

@@ -120,6 +120,7 @@ TEST_F(MeshCli, BoxBecomesItsHexLattice) {
   EXPECT_DOUBLE_EQ(j["options"]["curl_tolerance"].get<double>(), 5e-4);
   EXPECT_EQ(j["options"]["curl_solver"].get<std::string>(), "cgmn");
   EXPECT_EQ(j["point_set"]["curl_correction"]["solver"].get<std::string>(), "cgmn");
+  EXPECT_TRUE(j["ok"].get<bool>());
   EXPECT_TRUE(j["check"]["ok"].get<bool>());
   EXPECT_EQ(j["check"]["boundary_quads"].get<std::size_t>(), 2u * (8 * 4 + 8 * 4 + 4 * 4));
   EXPECT_EQ(j["point_set"]["points"]["count"].get<std::size_t>(), 225u);
@@ -252,6 +253,46 @@ TEST_F(MeshCli, ErrorsAreOneLine) {
   EXPECT_NE(r.code, 0);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "open.mesh"));
+}
+
+// A run that fails still writes its report when one was asked for ("ok": false and the error),
+// so that a script never reads an older run's report as this one's; without --force an existing
+// report stops the run before it starts and is left as it was.
+TEST_F(MeshCli, FailedRunReplacesTheReportWithItsError) {
+  const std::string one = path("one.mesh");
+  std::ofstream(one) << "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n0 1 0 0\n0 0 1 0\n"
+                        "Tetrahedra\n1\n1 2 3 4 0\nEnd\n";
+  const std::string report = path("r.json");
+  std::ofstream(report) << "{\"ok\": true, \"stale\": 1}\n";
+  const CliRun kept = hexflow_cli({"mesh", one, "-o", path("o.mesh"), "--report", report});
+  EXPECT_EQ(kept.code, 1);
+  EXPECT_NE(kept.err.find("r.json"), std::string::npos) << kept.err;
+  EXPECT_EQ(test::read_file(report), "{\"ok\": true, \"stale\": 1}\n");
+
+  const CliRun failed = hexflow_cli({"mesh", one, "-o", path("o.mesh"), "--report", report, "--force"});
+  EXPECT_EQ(failed.code, 1);
+  const auto j = nlohmann::json::parse(test::read_file(report));
+  EXPECT_FALSE(j["ok"].get<bool>());
+  EXPECT_FALSE(j.contains("stale"));
+  EXPECT_EQ(j["input"].get<std::string>(), one);
+  EXPECT_NE(j["error"].get<std::string>().find("one.mesh: refinement:"), std::string::npos) << j.dump();
+  EXPECT_EQ(j["error"].get<std::string>() + "\n", failed.err.substr(failed.err.find(one)));
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.mesh"));
+
+  // The same for the stage commands, on a truncated file.
+  std::ofstream(path("cut.mesh")) << "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n";
+  for (const std::vector<std::string>& cmd :
+       {std::vector<std::string>{"frames", path("cut.mesh"), "-o", path("f.vtu")},
+        std::vector<std::string>{"points", path("cut.mesh"), "-o", path("p.xyz")},
+        std::vector<std::string>{"recombine", path("cut.mesh"), "-o", path("c.mesh")}}) {
+    std::vector<std::string> args = cmd;
+    args.insert(args.end(), {"--report", path(cmd[0] + ".json")});
+    const CliRun r = hexflow_cli(args);
+    EXPECT_EQ(r.code, 1) << cmd[0];
+    const auto jr = nlohmann::json::parse(test::read_file(path(cmd[0] + ".json")));
+    EXPECT_FALSE(jr["ok"].get<bool>()) << cmd[0];
+    EXPECT_NE(jr["error"].get<std::string>().find("cut.mesh"), std::string::npos) << cmd[0] << jr.dump();
+  }
 }
 
 // --max-memory: a limit below what the input needs stops the run before the heavy stages, one
