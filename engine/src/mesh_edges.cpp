@@ -42,7 +42,7 @@ VertId hi_of(BucketKey<kSlots> k) {
 }
 
 template <bool kSlots>
-EdgeBuckets bucket_edges(const TetMesh& mesh, std::vector<EdgeId>* tet_edge) {
+EdgeBuckets bucket_edges(const TetMesh& mesh, NoInitVector<EdgeId>* tet_edge) {
   const std::size_t nt = mesh.tets.size(), nv = mesh.points.size();
   EdgeBuckets out;
   out.lo_ptr.assign(nv + 1, 0);
@@ -106,7 +106,7 @@ EdgeBuckets bucket_edges(const TetMesh& mesh, std::vector<EdgeId>* tet_edge) {
 }
 }  // namespace
 
-EdgeBuckets unique_edges_by_lo(const TetMesh& mesh, std::vector<EdgeId>* tet_edge) {
+EdgeBuckets unique_edges_by_lo(const TetMesh& mesh, NoInitVector<EdgeId>* tet_edge) {
   return tet_edge ? bucket_edges<true>(mesh, tet_edge) : bucket_edges<false>(mesh, nullptr);
 }
 

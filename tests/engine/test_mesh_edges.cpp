@@ -29,7 +29,7 @@ TEST(MeshEdges, MatchesABruteForceSetOfEdges) {
       for (const auto& e : kTetEdges) ref.insert({std::min(t[e[0]], t[e[1]]), std::max(t[e[0]], t[e[1]])});
     const MeshEdges e = build_mesh_edges(m);
     const std::vector<std::array<VertId, 2>> expected(ref.begin(), ref.end());
-    ASSERT_EQ(e.edges, expected) << "seed " << seed;
+    ASSERT_TRUE(std::ranges::equal(e.edges, expected)) << "seed " << seed;
     EXPECT_EQ(count_unique_edges(m), ref.size());
     // lo_ptr: edges whose smaller end is v.
     ASSERT_EQ(e.lo_ptr.size(), m.points.size() + 1);
@@ -45,7 +45,7 @@ TEST(MeshEdges, MatchesABruteForceSetOfEdges) {
       EXPECT_EQ(got, around[v]) << "vertex " << v;
     }
     // The per-tet ids agree with the list.
-    const std::vector<EdgeId>& ids = e.tet_edge;
+    const auto& ids = e.tet_edge;
     ASSERT_EQ(ids.size(), 6 * m.tets.size());
     for (std::size_t t = 0; t < m.tets.size(); ++t)
       for (unsigned k = 0; k < 6; ++k) {

@@ -16,13 +16,13 @@ namespace hexflow::detail {
 /// half the bytes moved, and no log n passes over them. The same at any thread count.
 struct EdgeBuckets {
   std::vector<index_t> lo_ptr;  ///< #V + 1
-  std::vector<VertId> hi;       ///< #E
+  NoInitVector<VertId> hi;      ///< #E
 };
 
 /// With `tet_edge`, also the edge id of every tet edge (6 #T, kTetEdges order) from the same
 /// sort, without searching. Throws InternalError on a vertex id out of range (meshes are
 /// validated before).
-EdgeBuckets unique_edges_by_lo(const TetMesh& mesh, std::vector<EdgeId>* tet_edge = nullptr);
+EdgeBuckets unique_edges_by_lo(const TetMesh& mesh, NoInitVector<EdgeId>* tet_edge = nullptr);
 
 /// Mean length of the edges (v, hi(k)) for k in lo_ptr[v] .. lo_ptr[v + 1]: summed per vertex,
 /// then over the vertices in order, so the value depends on the mesh alone.

@@ -34,7 +34,7 @@ std::vector<TetId> ff_singular_tets(const TetMesh& mesh, const MeshEdges& edges,
                                     const std::vector<CubeRotation>& edge_rotation) {
   std::vector<std::uint8_t> singular(mesh.tets.size(), 0);
   HEXFLOW_ASSERT(edges.tet_edge.size() == 6 * mesh.tets.size());
-  const std::vector<EdgeId>& tet_edges = edges.tet_edge;
+  const auto& tet_edges = edges.tet_edge;
   oneapi::tbb::parallel_for(Range(0, mesh.tets.size(), kGrainCheap / 4), [&](const Range& range) {
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
       const Tet& c = mesh.tets[t];

@@ -4,18 +4,21 @@
 #include <span>
 #include <vector>
 
+#include "hexflow/engine/no_init_allocator.h"
 #include "hexflow/engine/tet_mesh.h"
 
 namespace hexflow {
 
 using EdgeId = index_t;
 
+/// The three big arrays are filled in parallel as they are built (NoInitVector: not zeroed
+/// first, one thread after the other).
 struct MeshEdges {
-  std::vector<std::array<VertId, 2>> edges;  ///< #E, (i, j) with i < j, sorted lexicographically
-  std::vector<std::size_t> vertex_ptr;       ///< #V + 1: edges around v are vertex_edge[vertex_ptr[v] ..)
-  std::vector<EdgeId> vertex_edge;           ///< 2 #E, increasing edge ids per vertex
-  std::vector<EdgeId> lo_ptr;                ///< #V + 1: edges whose smaller end is v are lo_ptr[v] ..
-  std::vector<EdgeId> tet_edge;              ///< 6 #T: the edge ids of each tet, in kTetEdges order
+  NoInitVector<std::array<VertId, 2>> edges;  ///< #E, (i, j) with i < j, sorted lexicographically
+  std::vector<std::size_t> vertex_ptr;        ///< #V + 1: edges around v are vertex_edge[vertex_ptr[v] ..)
+  NoInitVector<EdgeId> vertex_edge;           ///< 2 #E, increasing edge ids per vertex
+  std::vector<EdgeId> lo_ptr;                 ///< #V + 1: edges whose smaller end is v are lo_ptr[v] ..
+  NoInitVector<EdgeId> tet_edge;              ///< 6 #T: the edge ids of each tet, in kTetEdges order
 
   index_t num_edges() const { return static_cast<index_t>(edges.size()); }
   /// The other end of edge e seen from v.

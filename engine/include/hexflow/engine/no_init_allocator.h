@@ -5,14 +5,16 @@
 #include <memory>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace hexflow {
 
 template <class T>
 struct NoInitAllocator : std::allocator<T> {
-  // Plain aggregates only: their objects begin with the allocation (implicit lifetime), so
-  // assigning to an element that no constructor ran on is well defined.
-  static_assert(std::is_aggregate_v<T> && std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+  // Scalars and plain aggregates only: their objects begin with the allocation (implicit
+  // lifetime), so assigning to an element that no constructor ran on is well defined.
+  static_assert((std::is_scalar_v<T> || std::is_aggregate_v<T>) && std::is_trivially_copyable_v<T> &&
+                std::is_trivially_destructible_v<T>);
 
   using value_type = T;
   NoInitAllocator() = default;
@@ -33,5 +35,8 @@ template <class T, class U>
 bool operator==(const NoInitAllocator<T>&, const NoInitAllocator<U>&) noexcept {
   return true;
 }
+
+template <class T>
+using NoInitVector = std::vector<T, NoInitAllocator<T>>;
 
 }  // namespace hexflow
