@@ -1,6 +1,11 @@
 # Benchmarks: Google Benchmark micro-benchmarks per kernel, and runners for whole-stage runs.
+
+# The micro-benchmarks' main: Google Benchmark's, after hexflow's huge-page re-exec.
+add_library(hexflow_bm_main STATIC micro/bm_main.cpp)
+target_link_libraries(hexflow_bm_main PUBLIC benchmark::benchmark PRIVATE hexflow_huge_pages)
+hexflow_set_warnings(hexflow_bm_main)
 add_executable(bm_mesh_core micro/bm_mesh_core.cpp)
-target_link_libraries(bm_mesh_core PRIVATE hexflow::datasets hexflow::engine benchmark::benchmark)
+target_link_libraries(bm_mesh_core PRIVATE hexflow::datasets hexflow::engine hexflow_bm_main)
 hexflow_set_warnings(bm_mesh_core)
 
 add_executable(hexflow-bench-core runners/core_memory.cpp)
@@ -8,19 +13,19 @@ target_link_libraries(hexflow-bench-core PRIVATE hexflow::datasets hexflow::engi
 hexflow_set_warnings(hexflow-bench-core)
 
 add_executable(bm_frame_field micro/bm_frame_field.cpp)
-target_link_libraries(bm_frame_field PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
+target_link_libraries(bm_frame_field PRIVATE hexflow::kernels hexflow::datasets hexflow_bm_main)
 hexflow_set_warnings(bm_frame_field)
 
 add_executable(bm_remesh micro/bm_remesh.cpp)
-target_link_libraries(bm_remesh PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
+target_link_libraries(bm_remesh PRIVATE hexflow::kernels hexflow::datasets hexflow_bm_main)
 hexflow_set_warnings(bm_remesh)
 
 add_executable(bm_datasets micro/bm_datasets.cpp)
-target_link_libraries(bm_datasets PRIVATE hexflow::datasets benchmark::benchmark TBB::tbb)
+target_link_libraries(bm_datasets PRIVATE hexflow::datasets hexflow_bm_main TBB::tbb)
 hexflow_set_warnings(bm_datasets)
 
 add_executable(bm_pointset micro/bm_pointset.cpp)
-target_link_libraries(bm_pointset PRIVATE hexflow::graph hexflow::datasets benchmark::benchmark)
+target_link_libraries(bm_pointset PRIVATE hexflow::graph hexflow::datasets hexflow_bm_main)
 hexflow_set_warnings(bm_pointset)
 
 # A large T' stand-in for the recombination (TetGen's Delaunay of a jittered lattice).
@@ -29,7 +34,7 @@ target_link_libraries(hexflow-bench-jittered PRIVATE hexflow::engine TetGen::Tet
 hexflow_set_warnings(hexflow-bench-jittered)
 
 add_executable(bm_recombine micro/bm_recombine.cpp)
-target_link_libraries(bm_recombine PRIVATE hexflow::kernels hexflow::datasets benchmark::benchmark)
+target_link_libraries(bm_recombine PRIVATE hexflow::kernels hexflow::datasets hexflow_bm_main)
 hexflow_set_warnings(bm_recombine)
 
 # hexflow-bench: the pipeline by thread count, and the paper's Tables I and II beside ours.

@@ -52,4 +52,3 @@ BENCHMARK(BM_EngineBlockTets)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
     ->UseRealTime();
-BENCHMARK_MAIN();

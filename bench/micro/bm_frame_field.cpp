@@ -69,4 +69,3 @@ BENCHMARK(BM_BlockSpmv9)->Apply(sizes);
 BENCHMARK(BM_FrameField)->Apply(sizes)->Iterations(1);
 }  // namespace
 
-BENCHMARK_MAIN();

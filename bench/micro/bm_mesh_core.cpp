@@ -68,4 +68,3 @@ BENCHMARK(BM_AverageEdgeLength)->Apply(sizes);
 BENCHMARK(BM_MeshEdges)->Apply(sizes);
 }  // namespace
 
-BENCHMARK_MAIN();

@@ -110,4 +110,3 @@ BENCHMARK(BM_Extraction)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_Dedup)->Apply(sizes);
 }  // namespace
 
-BENCHMARK_MAIN();

@@ -60,4 +60,3 @@ BENCHMARK(BM_Matching)->Apply(sizes)->Iterations(1);
 BENCHMARK(BM_Selection)->Apply(sizes)->Iterations(1);
 }  // namespace
 
-BENCHMARK_MAIN();

@@ -73,4 +73,3 @@ void BM_ConstrainedDelaunay(benchmark::State& state) {
 
 BENCHMARK(BM_RemeshBoundary)->Args({10000, 1})->Args({50000, 1})->Args({50000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ConstrainedDelaunay)->Args({50000, 1})->Args({50000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_MAIN();

@@ -17,6 +17,7 @@
 #include "paper_tables.h"
 #include "pipeline_runs.h"
 #include "table2.h"
+#include "hexflow/huge_pages.h"
 #include "hexflow/reports.h"
 #include "svg_plot.h"
 
@@ -140,6 +141,8 @@ int paper(const fs::path& datasets, const fs::path& table, std::vector<std::stri
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The pipeline's memory regime (as `hexflow`): 4 KiB pages cost the runs 5-10%.
+  hexflow::apps::reexec_with_huge_pages(argv);
   CLI::App app{"hexflow-bench: scaling by thread count, and the paper's Tables I and II side by side", "hexflow-bench"};
   app.require_subcommand(1);
   auto* sc = app.add_subcommand("scaling", "Time every stage of the pipeline at several thread counts");
