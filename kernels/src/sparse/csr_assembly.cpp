@@ -13,9 +13,12 @@ namespace hexflow::kernels {
 namespace {
 using Range = oneapi::tbb::blocked_range<std::size_t>;
 
-// Exclusive prefix sum of `v` into `out` (out.size() == v.size() + 1), in parallel.
-void exclusive_scan(const std::vector<std::size_t>& v, std::vector<std::size_t>& out) {
-  out.assign(v.size() + 1, 0);
+// Exclusive prefix sum of `v` into `out` (out.size() == v.size() + 1), in parallel (the final
+// pass writes every entry after the first).
+template <class In, class Out>
+void exclusive_scan(const In& v, Out& out) {
+  out.resize(v.size() + 1);
+  out[0] = 0;
   oneapi::tbb::parallel_scan(
       Range(0, v.size(), kGrainCheap), std::size_t{0},
       [&](const Range& r, std::size_t sum, bool final) {
@@ -46,13 +49,15 @@ class SpanSource final : public TripletSource {
 CsrMatrix assemble_csr(index_t rows, index_t cols, const TripletSource& source) {
   // 1. Count per item, prefix-sum, fill: the triplets in emission order.
   const std::size_t items = source.num_items();
-  std::vector<std::size_t> counts(items), offset;
+  // The big scratch arrays are NoInitVector: each is written in parallel right after it is
+  // sized (a serial zero-fill of ~150 MB at 1 M tets was a third of the 2-thread time).
+  NoInitVector<std::size_t> counts(items), offset;
   oneapi::tbb::parallel_for(Range(0, items, kGrainCheap), [&](const Range& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) counts[i] = source.count(i);
   });
   exclusive_scan(counts, offset);
   const std::size_t total = offset.back();
-  std::vector<Triplet> emitted(total);
+  NoInitVector<Triplet> emitted(total);
   oneapi::tbb::parallel_for(Range(0, items, kGrainCheap / 16), [&](const Range& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const std::span<Triplet> out(emitted.data() + offset[i], counts[i]);
@@ -61,13 +66,16 @@ CsrMatrix assemble_csr(index_t rows, index_t cols, const TripletSource& source) 
         if (t.row >= rows || t.col >= cols) throw InternalError("triplet out of range", std::source_location::current());
     }
   });
-  std::vector<std::size_t>().swap(counts);
-  std::vector<std::size_t>().swap(offset);
+  NoInitVector<std::size_t>().swap(counts);
+  NoInitVector<std::size_t>().swap(offset);
 
   // 2. Stable counting sort by row: per-block row histograms, cursors, scatter. Within a row the
   //    triplets keep their emission order.
   const std::size_t block = (total + kBlocks - 1) / kBlocks;
-  std::vector<std::size_t> cursor(kBlocks * std::size_t{rows}, 0);
+  NoInitVector<std::size_t> cursor(kBlocks * std::size_t{rows});
+  oneapi::tbb::parallel_for(Range(0, cursor.size(), kGrainCheap), [&](const Range& r) {
+    std::fill(cursor.begin() + std::ptrdiff_t(r.begin()), cursor.begin() + std::ptrdiff_t(r.end()), std::size_t{0});
+  });
   oneapi::tbb::parallel_for(Range(0, kBlocks, 1), [&](const Range& r) {
     for (std::size_t b = r.begin(); b != r.end(); ++b)
       for (std::size_t k = b * block; k < std::min(total, (b + 1) * block); ++k) ++cursor[b * rows + emitted[k].row];
@@ -88,7 +96,7 @@ CsrMatrix assemble_csr(index_t rows, index_t cols, const TripletSource& source) 
     std::vector<std::size_t> per_row(row_start.begin() + 1, row_start.end());
     exclusive_scan(per_row, row_start);
   }
-  std::vector<Triplet> sorted(total);
+  NoInitVector<Triplet> sorted(total);
   oneapi::tbb::parallel_for(Range(0, kBlocks, 1), [&](const Range& r) {
     for (std::size_t b = r.begin(); b != r.end(); ++b)
       for (std::size_t k = b * block; k < std::min(total, (b + 1) * block); ++k) {
@@ -96,8 +104,8 @@ CsrMatrix assemble_csr(index_t rows, index_t cols, const TripletSource& source) 
         sorted[row_start[t.row] + cursor[b * rows + t.row]++] = t;
       }
   });
-  std::vector<Triplet>().swap(emitted);
-  std::vector<std::size_t>().swap(cursor);
+  NoInitVector<Triplet>().swap(emitted);
+  NoInitVector<std::size_t>().swap(cursor);
 
   // 3. Sort each row by column (stable: duplicates stay in emission order), count the distinct
   //    columns, prefix-sum, and merge duplicates in that order.

@@ -4,16 +4,18 @@
 #include <vector>
 
 #include "hexflow/engine/index.h"
+#include "hexflow/engine/no_init_allocator.h"
 
 namespace hexflow {
 
-/// Row r holds the entries row_ptr[r] .. row_ptr[r+1]-1, columns strictly increasing.
+/// Row r holds the entries row_ptr[r] .. row_ptr[r+1]-1, columns strictly increasing. The
+/// entries are NoInitVector: assemblies fill them in parallel, without a serial zero-fill first.
 struct CsrMatrix {
   index_t rows = 0;
   index_t cols = 0;
   std::vector<std::size_t> row_ptr;  ///< rows + 1 offsets
-  std::vector<index_t> col;          ///< nnz column ids
-  std::vector<double> val;           ///< nnz values
+  NoInitVector<index_t> col;         ///< nnz column ids
+  NoInitVector<double> val;          ///< nnz values
 
   std::size_t nnz() const { return col.size(); }
 };
