@@ -87,10 +87,13 @@ void BM_Extraction(benchmark::State& state) {
 
 void BM_Dedup(benchmark::State& state) {
   Case& c = get_case(state.range(0));
-  // Every point four times, slightly moved: the shape of the extraction's candidate list.
+  // Every point four times, slightly moved, the copies next to each other: the shape of the
+  // extraction's candidate list, where the copies of a point come from neighbouring tets. (With
+  // the copies a quarter of the list apart, the two threads insert the same cells at the same
+  // time and the run is no faster at 2 threads than at 1: contention the extraction never has.)
   std::vector<Vec3> pts;
-  for (int rep = 0; rep < 4; ++rep)
-    for (const Vec3& x : c.stage.points.points) pts.push_back(x + 1e-9 * rep * Vec3(1, -1, 1));
+  for (const Vec3& x : c.stage.points.points)
+    for (int rep = 0; rep < 4; ++rep) pts.push_back(x + 1e-9 * rep * Vec3(1, -1, 1));
   oneapi::tbb::global_control g(oneapi::tbb::global_control::max_allowed_parallelism, state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(kernels::deduplicate_points(pts, 1e-3));
   state.SetItemsProcessed(state.iterations() * pts.size());

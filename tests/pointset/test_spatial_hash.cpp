@@ -21,6 +21,10 @@ TEST(CellMinHash, KeepsTheSmallestItemPerKeyUnderConcurrentInserts) {
   });
   for (std::uint32_t k = 0; k < keys; ++k) EXPECT_EQ(h.find(std::uint64_t{k} * 2654435761u), k);
   EXPECT_EQ(h.find(12345678901ull), UINT32_MAX);
+  // Keys never inserted, most stopped by the bit filter, the rest by an empty slot.
+  std::size_t found = 0;
+  for (std::uint64_t k = keys; k < keys + 100000; ++k) found += h.find(k * 2654435761u) != UINT32_MAX;
+  EXPECT_EQ(found, 0u);
 }
 
 // Clusters of radius << tolerance, separated by >> tolerance.

@@ -28,13 +28,21 @@ std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
 CellMinHash::CellMinHash(std::size_t items)
     : keys_(std::bit_ceil(std::max<std::size_t>(16, 2 * items))),
       mins_(keys_.size()),
-      mask_(keys_.size() - 1) {
+      filter_(std::bit_ceil(std::max<std::size_t>(64, 16 * items)) / 64),
+      mask_(keys_.size() - 1),
+      filter_shift_(64 - std::countr_zero(64 * filter_.size())) {
+  // Before any insert; the parallel_for's end publishes these plain stores to every thread.
   oneapi::tbb::parallel_for(Range(0, keys_.size(), kGrainCheap), [&](const Range& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      keys_[i].store(kEmpty, std::memory_order_relaxed);
-      mins_[i].store(kNone, std::memory_order_relaxed);
-    }
+    for (std::size_t i = r.begin(); i != r.end(); ++i) keys_[i] = kEmpty, mins_[i] = kNone;
   });
+  oneapi::tbb::parallel_for(Range(0, filter_.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) filter_[i] = 0;
+  });
+}
+
+std::size_t CellMinHash::filter_bit(std::uint64_t key) const {
+  // Another multiplier than slot()'s, the top bits: independent of the slot.
+  return static_cast<std::size_t>((key * 0xC2B2AE3D27D4EB4Full) >> filter_shift_);
 }
 
 std::size_t CellMinHash::slot(std::uint64_t key) const {
@@ -45,20 +53,29 @@ std::size_t CellMinHash::slot(std::uint64_t key) const {
 void CellMinHash::insert(std::uint64_t key, std::uint32_t item) {
   for (std::size_t s = slot(key), probes = 0;; s = (s + 1) & mask_, ++probes) {
     HEXFLOW_ASSERT(probes <= mask_);
-    std::uint64_t k = keys_[s].load(std::memory_order_acquire);
-    if (k == kEmpty && keys_[s].compare_exchange_strong(k, key, std::memory_order_acq_rel)) k = key;
+    std::atomic_ref<std::uint64_t> slot_key(keys_[s]);
+    std::uint64_t k = slot_key.load(std::memory_order_acquire);
+    if (k == kEmpty && slot_key.compare_exchange_strong(k, key, std::memory_order_acq_rel)) {
+      k = key;
+      const std::size_t b = filter_bit(key);  // once per key: by the thread that placed it
+      std::atomic_ref<std::uint64_t>(filter_[b >> 6]).fetch_or(std::uint64_t{1} << (b & 63), std::memory_order_relaxed);
+    }
     if (k != key) continue;
-    std::uint32_t cur = mins_[s].load(std::memory_order_relaxed);
-    while (item < cur && !mins_[s].compare_exchange_weak(cur, item, std::memory_order_relaxed)) {
+    std::atomic_ref<std::uint32_t> min(mins_[s]);
+    std::uint32_t cur = min.load(std::memory_order_relaxed);
+    while (item < cur && !min.compare_exchange_weak(cur, item, std::memory_order_relaxed)) {
     }
     return;
   }
 }
 
 std::uint32_t CellMinHash::find(std::uint64_t key) const {
+  // Only after every insert returned (a barrier between): plain reads see the final values.
+  const std::size_t b = filter_bit(key);
+  if (!((filter_[b >> 6] >> (b & 63)) & 1)) return kNone;  // never inserted
   for (std::size_t s = slot(key);; s = (s + 1) & mask_) {
-    const std::uint64_t k = keys_[s].load(std::memory_order_acquire);
-    if (k == key) return mins_[s].load(std::memory_order_relaxed);
+    const std::uint64_t k = keys_[s];
+    if (k == key) return mins_[s];
     if (k == kEmpty) return kNone;
   }
 }
@@ -88,7 +105,7 @@ Deduplication deduplicate_points(std::span<const Vec3> points, double tolerance)
     }
   });
   // First step: the smallest cell minimum within the tolerance (the own cell's always counts).
-  std::vector<std::uint32_t> step(n);
+  NoInitVector<std::uint32_t> step(n);  // every entry written below
   const double tol2 = tolerance * tolerance;
   oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {

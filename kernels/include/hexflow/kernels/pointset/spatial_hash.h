@@ -11,10 +11,15 @@
 #include <vector>
 
 #include "hexflow/engine/geometry.h"
+#include "hexflow/engine/no_init_allocator.h"
 
 namespace hexflow::kernels {
 
-/// Open-addressing table from a 63-bit cell key to the smallest item id inserted with it.
+/// Open-addressing table from a 63-bit cell key to the smallest item id inserted with it, with
+/// a bit filter of the keys in front (16 bits per item, a second hash): the deduplication looks
+/// up 27 cells per point and nearly all of them are empty; the filter (a few hundred KB, in
+/// cache) answers most of those without a random read of the table, which made the lookups
+/// memory-bound (no faster at 2 threads than at 1).
 class CellMinHash {
  public:
   explicit CellMinHash(std::size_t items);
@@ -25,9 +30,15 @@ class CellMinHash {
 
  private:
   std::size_t slot(std::uint64_t key) const;
-  std::vector<std::atomic<std::uint64_t>> keys_;
-  std::vector<std::atomic<std::uint32_t>> mins_;
+  std::size_t filter_bit(std::uint64_t key) const;
+  // Plain words accessed through std::atomic_ref: a vector of std::atomic is zeroed serially on
+  // construction (26 MB at 740 k points, a third of the 2-thread time); these are first
+  // written by the parallel clear.
+  NoInitVector<std::uint64_t> keys_;
+  NoInitVector<std::uint32_t> mins_;
+  NoInitVector<std::uint64_t> filter_;
   std::size_t mask_;
+  int filter_shift_;
 };
 
 struct Deduplication {
