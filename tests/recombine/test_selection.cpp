@@ -128,7 +128,6 @@ TEST(RecombineSelection, HandMadeCandidatesWithAndWithoutTetIds) {
   for (int threads : {1, 2, 4}) {
     oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     EXPECT_EQ(kernels::select_parallel(100, cands), seq) << threads << " threads";
-    EXPECT_EQ(kernels::select_parallel(100, cands, 0), seq) << threads << " threads (rounds only)";
   }
 }
 
@@ -233,9 +232,6 @@ TEST(RecombineSelection, ParallelEqualsSequentialAtAnyThreadCount) {
     for (int threads : {1, 2, 4, 8}) {
       oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
       EXPECT_EQ(kernels::select_parallel(mesh.num_vertices(), cands), seq) << threads << " threads";
-      // Every window by rounds to the end, and every window by one thread in order.
-      EXPECT_EQ(kernels::select_parallel(mesh.num_vertices(), cands, 0), seq) << threads << " threads";
-      EXPECT_EQ(kernels::select_parallel(mesh.num_vertices(), cands, cands.size()), seq) << threads << " threads";
       // The candidate list itself does not depend on the thread count either.
       const auto again = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
       ASSERT_EQ(again.size(), cands.size());

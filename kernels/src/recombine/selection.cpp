@@ -60,8 +60,7 @@ std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<cons
   return selected;
 }
 
-std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted,
-                                          std::size_t serial_tail) {
+std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted) {
   const std::size_t n = sorted.size();
   HEXFLOW_ASSERT(n < kInvalid);
   // Tets named by the candidates (core tets and face slivers): the owner arrays' size.
@@ -168,16 +167,6 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
     live.clear();
     for (std::size_t i = lo; i < hi; ++i) live.push_back(static_cast<index_t>(i));
     while (!live.empty()) {
-      // The few left after the first rounds are decided in order by one thread: Algorithm 2
-      // itself (everything before each is decided), without a round of three parallel loops
-      // and their barriers for a handful of candidates.
-      if (live.size() <= serial_tail) {
-        for (index_t h : live) {
-          state[h] = sunk_by_owner(h) || conflicts(h) ? kOut : kIn;
-          if (state[h] == kIn) accept(h);
-        }
-        break;
-      }
       // Reservations: each vertex ends up holding the smallest live candidate at it. Plain
       // stores first (a locked min per corner was half of this pass), the later candidates
       // first so that within a task the smallest is left; then the few that were overwritten

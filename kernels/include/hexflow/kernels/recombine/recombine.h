@@ -85,12 +85,8 @@ std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<cons
 /// rejected either then or as soon as an accepted cell owning one of its tets or slivers
 /// conflicts with it (that cell precedes it), so the result equals select_sequential at any
 /// thread count. The same precondition: a shared core tet then conflicts without a look at the
-/// owner (rule 1, with the four shared corners the precondition gives). The candidates a
-/// window's rounds leave, once `serial_tail` or fewer, are decided in order by one thread
-/// (Algorithm 2 itself: the same result, without rounds of barriers for a handful of them).
-inline constexpr std::size_t kSelectionSerialTail = 1024;
-std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted,
-                                          std::size_t serial_tail = kSelectionSerialTail);
+/// owner (rule 1, with the four shared corners the precondition gives).
+std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted);
 
 struct RecombineStats {
   std::array<std::size_t, 4> cells{};       ///< indexed by CellType
