@@ -102,7 +102,7 @@ Action add_check_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_option("--size", a->size,
                   "With --ref: the size epsilon multiplies (default: the reference's average edge length, hexflow "
                   "mesh's default size for a tet-mesh input)")
-      ->check(number_in(1e-300, 1e300));
+      ->check(positive_number());
   cmd->add_option("--report", a->report, "Write the counts and violations as JSON");
   cmd->add_flag("--force", a->force, "Overwrite the report if it exists");
   add_threads_option(*cmd, common);

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -25,16 +26,23 @@ inline CLI::Validator positive_number() {
       "POSITIVE");
 }
 
+/// A bound as people write it: 1e-06, 0.5, 10 (std::to_string gives 0.000001 and 300 digits for 1e300).
+inline std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 /// A finite number in [lo, hi].
 inline CLI::Validator number_in(double lo, double hi) {
+  const std::string range = "[" + short_number(lo) + ", " + short_number(hi) + "]";
   return CLI::Validator(
-      [lo, hi](std::string& s) -> std::string {
+      [range, lo, hi](std::string& s) -> std::string {
         double v = 0;
         if (parse_finite(s, v) && v >= lo && v <= hi) return {};
-        return "must be a number in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "], not '" +
-               s + "'";
+        return "must be a number in " + range + ", not '" + s + "'";
       },
-      "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      range);
 }
 
 /// --curl-tolerance of `mesh` and `points`.

@@ -51,6 +51,15 @@ TEST_F(Cli, VersionAndHelp) {
   EXPECT_EQ(hs.code, 0);
   EXPECT_NE(hs.out.find("--size"), std::string::npos) << hs.out;
   EXPECT_NE(hs.out.find("--force"), std::string::npos);
+  // Option ranges as people write them, in every subcommand's help (std::to_string printed
+  // 1e300 as 300 digits and 1e-6 as 0.000001).
+  for (const char* sub : {"mesh", "points", "frames", "recombine", "check", "gen", "tetrahedralize"}) {
+    const CliRun r = run({sub, "--help"});
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_EQ(r.out.find(".00000"), std::string::npos) << sub << ": " << r.out;
+    EXPECT_EQ(r.out.find("000000000000"), std::string::npos) << sub << ": " << r.out;
+  }
+  EXPECT_NE(run({"check", "--help"}).out.find("--epsilon FLOAT:[1e-06, 10]"), std::string::npos);
 }
 
 TEST_F(Cli, UnknownOptionSubcommandAndMissingArguments) {
