@@ -256,7 +256,6 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   TriangleBvh border_tree;  // of rdt.tris, as the trackers last saw them
   detail::SampleToBorder to_border(samples);
   detail::BorderToSurface to_surface;
-  detail::CentreLabels labels;
   bool converged = false;
   // Last resort, when every far sample lies within epsilon/20 of a seed: a seed whose restricted
   // Voronoi cell crosses no Voronoi edge on dT has no facet, and a second seed that close does
@@ -293,7 +292,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   for (;;) {
     border_tree = TriangleBvh();  // the last round's: not held through this round's Delaunay
     rdt = timed(res.restricted_delaunay_seconds,
-                [&] { return detail::restricted_delaunay(seeds, solid, kJitter * res.h, &labels); });
+                [&] { return detail::restricted_delaunay(seeds, solid, kJitter * res.h); });
     ++res.rounds;
     progress_tick();
     // A non-manifold spot is repaired before anything else: the surface must be valid.

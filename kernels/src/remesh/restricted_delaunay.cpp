@@ -36,20 +36,7 @@ Vec3 jitter_offset(std::uint64_t i, double amplitude) {
   return d;
 }
 
-CentreLabels::Key CentreLabels::of(const Tet& t) {
-  Key k{t};
-  std::sort(k.v.begin(), k.v.end());
-  return k;
-}
-
-std::size_t CentreLabels::KeyHash::operator()(const Key& k) const {
-  std::uint64_t h = 0;
-  for (index_t v : k.v) h = splitmix64(h ^ v);
-  return static_cast<std::size_t>(h);
-}
-
-RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const SolidClassifier& solid, double jitter,
-                                       CentreLabels* labels) {
+RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const SolidClassifier& solid, double jitter) {
   RestrictedDelaunay r;
   TetMesh del;
   del.points.resize(original.size());
@@ -60,35 +47,23 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
   const std::size_t nt = del.tets.size();
   r.centres.resize(nt);
   r.inside.resize(nt);
-  std::vector<std::uint8_t> classified(nt, 0);  // not in `labels`: classified by this round
+  // Every centre classified afresh each round: the far cells answer most of them at once, which
+  // was cheaper than looking up the earlier rounds' labels in a hash map (0.02 s against 0.05 s
+  // for the 210 k tets of the 1 M engine block's rounds, at 1 thread).
   oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, nt, kGrainQuery),
                             [&](const oneapi::tbb::blocked_range<std::size_t>& range) {
                               for (std::size_t t = range.begin(); t != range.end(); ++t) {
-                                const Tet& c = del.tets[t];
+                                Tet c = del.tets[t];
+                                std::sort(c.begin(), c.end());  // the same centre in every round
                                 Vec3 x = circumcentre(seeds[c[0]], seeds[c[1]], seeds[c[2]], seeds[c[3]]);
                                 // An unusable centre (flat tet within rounding) gets the centroid:
                                 // any single label per tet keeps the surface consistent.
                                 if (!x.allFinite())
                                   x = 0.25 * (seeds[c[0]] + seeds[c[1]] + seeds[c[2]] + seeds[c[3]]);
                                 r.centres[t] = x;
-                                if (labels) {
-                                  // Concurrent finds on a map nobody writes meanwhile are safe.
-                                  const auto it = labels->labels.find(CentreLabels::of(c));
-                                  if (it != labels->labels.end()) {
-                                    r.inside[t] = it->second;
-                                    continue;
-                                  }
-                                }
                                 r.inside[t] = solid.inside(x) ? 1 : 0;
-                                classified[t] = 1;
                               }
                             });
-  // Only the new tets are added. A tet a new seed destroyed never comes back (the seed stays in
-  // its circumsphere), so the map keeps one dead entry per such tet: a few MB at 1 M tets,
-  // against a serial rebuild of the whole map every round (0.07 s at 1 M, more than the lookups).
-  if (labels)
-    for (std::size_t t = 0; t < nt; ++t)
-      if (classified[t]) labels->labels.emplace(CentreLabels::of(del.tets[t]), r.inside[t]);
   const TetAdjacency adj = build_tet_adjacency(del);
   if (adj.num_nonmanifold_facets)
     throw InternalError("TetGen's Delaunay tetrahedralization has non-manifold facets", std::source_location::current());

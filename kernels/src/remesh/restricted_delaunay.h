@@ -2,7 +2,6 @@
 #pragma once
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "hexflow/engine/geometry.h"
@@ -37,25 +36,10 @@ struct RestrictedDelaunay {
   std::vector<index_t> tri_outer;    ///< outside tet across it, kInvalid for a hull facet
 };
 
-/// Inside/outside labels of Voronoi vertices from the previous rounds, by Delaunay tet. Seeds
-/// are only appended and each keeps its jitter, so a tet found again has the same
-/// circumcentre and the same label: only the tets a round created are classified.
-class CentreLabels {
- public:
-  struct Key {
-    std::array<index_t, 4> v;  ///< sorted
-    bool operator==(const Key&) const = default;
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const;
-  };
-  static Key of(const Tet& t);
-  std::unordered_map<Key, std::uint8_t, KeyHash> labels;
-};
-
-/// `labels` (optional) is read for known tets and gets the labels of the tets new in this round.
-RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& seeds, const SolidClassifier& solid, double jitter,
-                                       CentreLabels* labels = nullptr);
+/// Every tet's circumcentre is computed from its vertices in increasing index order, so a tet
+/// that a later round finds again (seeds are only appended and keep their jitter) gets bitwise
+/// the same centre and the same label, whatever vertex order TetGen returns it in.
+RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& seeds, const SolidClassifier& solid, double jitter);
 
 /// A spot where the restricted triangles are not a 2-manifold: an edge with more than two
 /// triangles, or a vertex whose triangles form more than one fan. `tris` are the restricted
