@@ -104,20 +104,13 @@ class Editor {
     // collapse would leave two triangles on the same three vertices).
     if (has_triangle(a, common[0], common[1]) && has_triangle(b, common[0], common[1])) return false;
     const Vec3 mid = 0.5 * (s_.points[a] + s_.points[b]);
+    auto moved = [&](index_t x) -> const Vec3& { return x == a || x == b ? mid : s_.points[x]; };
     for (index_t v : {a, b})
       for (index_t t : star_[v]) {
         if (has(t, a) && has(t, b)) continue;
-        const Vec3 before = area(s_.tris[t]);
-        Tri g = s_.tris[t];
-        for (index_t& x : g)
-          if (x == v) x = kInvalid;
-        const Vec3 saved = s_.points[a];
-        s_.points[a] = mid;
-        for (index_t& x : g)
-          if (x == kInvalid) x = a;
-        const Vec3 after = area(g);
-        s_.points[a] = saved;
-        if (!(after.dot(before) > 0)) return false;  // the collapse turns a triangle over
+        const Tri& f = s_.tris[t];
+        const Vec3 after = triangle_area_vector(moved(f[0]), moved(f[1]), moved(f[2]));
+        if (!(after.dot(area(f)) > 0)) return false;  // the collapse turns a triangle over
       }
     s_.points[a] = mid;
     for (index_t t : shared) {
