@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hexflow/engine/aabb_tree.h"
 #include "hexflow/engine/parallel.h"
@@ -18,12 +19,27 @@ using Tri3 = std::array<Vec3, 3>;
 // Plain floating point here called nearly collinear points (Steiner points along a cap's
 // radius) collinear with one pair and not with another, and reported disjoint triangles as
 // meeting.
-int orient2d(const Vec3& a, const Vec3& b, const Vec3& c, int drop) {
+int orient2d_exact(const Vec3& a, const Vec3& b, const Vec3& c, int drop) {
   Vec3 pa = a, pb = b, pc = c;
   pa[drop] = pb[drop] = pc[drop] = 0;
   Vec3 lift = pa;
   lift[drop] = 1;
   return orient3d(pa, pb, pc, lift);
+}
+
+// The same sign, (b - a) x (c - a) along `drop` (the lifted determinant's value), decided in
+// floating point where the error bound allows (Shewchuk's ccwerrboundA is 1.5 eps; this is
+// 4 eps) and far from underflow; the shortcuts below call it several times per pair.
+int orient2d(const Vec3& a, const Vec3& b, const Vec3& c, int drop) {
+  const int i = drop == 2 ? 0 : drop + 1, j = drop == 0 ? 2 : drop - 1;
+  const double l = (b[i] - a[i]) * (c[j] - a[j]), r = (b[j] - a[j]) * (c[i] - a[i]);
+  const double det = l - r, sum = std::abs(l) + std::abs(r);
+  const double bound = 4.0 * std::numeric_limits<double>::epsilon() * sum;
+  if (sum > 1e-250) {
+    if (det > bound) return 1;
+    if (det < -bound) return -1;
+  }
+  return orient2d_exact(a, b, c, drop);
 }
 
 int dominant_axis(const Tri3& t) {
@@ -101,9 +117,47 @@ bool strictly_inside_wedge(const Vec3& apex, const Vec3& d, const Vec3& e, const
   const int s = orient2d(apex, d, e, drop);
   return s != 0 && orient2d(apex, d, x, drop) == s && orient2d(apex, x, e, drop) == s;
 }
-}  // namespace
+// Shortcuts that prove two triangles apart in a projection along `drop` (exact signs, so never
+// wrong, only sometimes inconclusive). On the flat faces of CAD parts neighbouring boundary
+// triangles are coplanar up to rounding, where every 3D orientation of the full test needs the
+// exact arithmetic; in the projection they are well apart. (Shared corners: none, or one.)
 
-bool triangles_intersect(const Tri3& a, const Tri3& b) {
+// Some edge line of one projected triangle has the whole other one strictly outside: disjoint
+// projections, so disjoint triangles. (Two disjoint convex polygons always have such an edge,
+// so coplanar disjoint pairs are all decided here.)
+bool projections_apart(const Tri3& a, const Tri3& b, int drop) {
+  auto outside_an_edge = [drop](const Tri3& t, const Tri3& o) {
+    const int side = orient2d(t[0], t[1], t[2], drop);
+    if (side == 0) return false;  // a projection without area: its edges prove nothing
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 &p = t[k], &q = t[(k + 1) % 3];
+      if (orient2d(p, q, o[0], drop) == -side && orient2d(p, q, o[1], drop) == -side &&
+          orient2d(p, q, o[2], drop) == -side)
+        return true;
+    }
+    return false;
+  };
+  return outside_an_edge(a, b) || outside_an_edge(b, a);
+}
+
+// Whether direction x (from apex s) lies in the closed wedge from d to e, side = orient2d(s, d,
+// e) != 0: x = alpha d + beta e with alpha, beta >= 0.
+bool in_closed_wedge(const Vec3& s, const Vec3& d, const Vec3& e, const Vec3& x, int side, int drop) {
+  return orient2d(s, d, x, drop) * side >= 0 && orient2d(s, x, e, drop) * side >= 0;
+}
+
+// Triangles (s, a1, a2) and (s, b1, b2) whose projected wedges at s (both with area) share the
+// apex only: no boundary ray of one lies in the other (two wedges narrower than a half-plane
+// that overlap always have one). Then every common point projects to s, and a, projected one
+// to one, has only s there: they meet at s alone.
+bool wedges_apart(const Vec3& s, const Vec3& a1, const Vec3& a2, const Vec3& b1, const Vec3& b2, int drop) {
+  const int sa = orient2d(s, a1, a2, drop), sb = orient2d(s, b1, b2, drop);
+  if (sa == 0 || sb == 0) return false;
+  return !in_closed_wedge(s, a1, a2, b1, sa, drop) && !in_closed_wedge(s, a1, a2, b2, sa, drop) &&
+         !in_closed_wedge(s, b1, b2, a1, sb, drop) && !in_closed_wedge(s, b1, b2, a2, sb, drop);
+}
+
+bool intersect(const Tri3& a, const Tri3& b, bool shortcuts) {
   // Shared vertices (by exact position), each corner matched at most once. Degenerate
   // triangles (repeated corners) are not handled here: callers skip them.
   int sa[3], sb[3], n = 0;
@@ -115,14 +169,15 @@ bool triangles_intersect(const Tri3& a, const Tri3& b) {
         used_b[j] = true;
         break;
       }
-  if (n == 0) return disjoint_triangles_meet(a, b);
+  if (n == 0) return !(shortcuts && projections_apart(a, b, dominant_axis(a))) && disjoint_triangles_meet(a, b);
   if (n >= 3) return true;  // the same triangle twice
   if (n == 2) {
     // Sharing an edge: only a fold-over (coplanar, both on the same side) is an intersection.
+    // The sides first: the 3D test is the one that needs the exact arithmetic on flat faces.
     const int oa = 3 - sa[0] - sa[1], ob = 3 - sb[0] - sb[1];
-    if (orient3d(a[0], a[1], a[2], b[ob]) != 0) return false;
     const int drop = dominant_axis(a);
-    return orient2d(a[sa[0]], a[sa[1]], a[oa], drop) == orient2d(a[sa[0]], a[sa[1]], b[ob], drop);
+    if (orient2d(a[sa[0]], a[sa[1]], a[oa], drop) != orient2d(a[sa[0]], a[sa[1]], b[ob], drop)) return false;
+    return orient3d(a[0], a[1], a[2], b[ob]) == 0;
   }
   // One shared vertex s: beyond s the triangles meet iff an opposite edge meets the other
   // triangle, or (coplanar) their wedges at s overlap.
@@ -130,6 +185,7 @@ bool triangles_intersect(const Tri3& a, const Tri3& b) {
   // touches that plane at s alone), both on it (coplanar), or else the edge tests.
   const Vec3& s = a[sa[0]];
   const Vec3 &a1 = a[(sa[0] + 1) % 3], &a2 = a[(sa[0] + 2) % 3], &b1 = b[(sb[0] + 1) % 3], &b2 = b[(sb[0] + 2) % 3];
+  if (shortcuts && wedges_apart(s, a1, a2, b1, b2, dominant_axis(a))) return false;
   const int o1 = orient3d(a[0], a[1], a[2], b1), o2 = orient3d(a[0], a[1], a[2], b2);
   if (o1 * o2 > 0) return false;
   const bool coplanar = o1 == 0 && o2 == 0;
@@ -143,6 +199,13 @@ bool triangles_intersect(const Tri3& a, const Tri3& b) {
   return strictly_inside_wedge(s, a1, a2, b1, drop) || strictly_inside_wedge(s, a1, a2, b2, drop) ||
          strictly_inside_wedge(s, b1, b2, a1, drop) || strictly_inside_wedge(s, b1, b2, a2, drop);
 }
+}  // namespace
+
+bool triangles_intersect(const Tri3& a, const Tri3& b) { return intersect(a, b, true); }
+
+namespace detail {
+bool triangles_intersect_without_shortcuts(const Tri3& a, const Tri3& b) { return intersect(a, b, false); }
+}  // namespace detail
 
 SelfIntersections find_self_intersections(const TriSurface& surface) {
   using Range = oneapi::tbb::blocked_range<std::size_t>;
@@ -165,8 +228,11 @@ SelfIntersections find_self_intersections(const TriSurface& surface) {
   // Per triangle: how many later triangles it hits, and the first one (deterministic).
   std::vector<std::uint32_t> hits(nt, 0);
   std::vector<index_t> first(nt, kInvalid);
+  // In the tree's order: consecutive queries walk the same nodes.
+  const std::span<const std::size_t> order = tree.order();
   oneapi::tbb::parallel_for(Range(0, nt, 256), [&](const Range& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      const std::size_t i = order[k];
       if (skip[i]) continue;
       const Tri3 a = corners(i);
       tree.for_each_overlap(boxes[i], [&](std::size_t j) {

@@ -6,6 +6,7 @@ hexflow_add_test(test_engine
   test_boundary.cpp
   test_cell_tables.cpp
   test_self_intersection.cpp
+  test_aabb_tree.cpp
   test_surface_flips.cpp
   test_surface_shells.cpp
   test_io_roundtrip.cpp

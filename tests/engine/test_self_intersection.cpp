@@ -61,6 +61,43 @@ TEST(SelfIntersection, RandomGridPairsAreSymmetricAndOrderFree) {
   EXPECT_LT(meet, 4 * pairs / 5);
 }
 
+// The projection shortcuts only ever prove pairs apart: on random pairs sharing no corner, one
+// corner or an edge, with exact grid coordinates (coplanar, collinear and touching cases
+// abound) and on nearly coplanar ones (a plane's points rounded, as CAD faces are), the answer
+// is the full test's.
+TEST(SelfIntersection, ShortcutsAgreeWithTheFullTest) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> c(0, 3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto degenerate = [](const T3& t) { return (t[1] - t[0]).cross(t[2] - t[0]).squaredNorm() == 0; };
+  const Vec3 n = Vec3(0.3, -0.2, 1).normalized(), e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  int pairs = 0, meet = 0;
+  for (int k = 0; k < 60000; ++k) {
+    T3 a, b;
+    if (k % 2 == 0) {
+      const bool flat = k % 3 == 0;
+      for (auto& p : a) p = Vec3(c(rng), c(rng), flat ? 0 : c(rng));
+      for (auto& p : b) p = Vec3(c(rng), c(rng), flat ? 0 : c(rng));
+    } else {  // points of a tilted plane (rounded off it), some a hair above or below it
+      auto on_plane = [&] { return Vec3(1.7 * u(rng) * e1 + 1.7 * u(rng) * e2 + (k % 5 == 1 ? 1e-9 * u(rng) : 0) * n); };
+      for (auto& p : a) p = on_plane();
+      for (auto& p : b) p = on_plane();
+    }
+    // Share corners: none, one or two (b's corners in a rotated order).
+    const int share = k % 3;
+    for (int s = 0; s < share; ++s) b[static_cast<std::size_t>((s + k) % 3)] = a[static_cast<std::size_t>(s)];
+    if (degenerate(a) || degenerate(b)) continue;
+    ++pairs;
+    const bool r = detail::triangles_intersect_without_shortcuts(a, b);
+    meet += r;
+    ASSERT_EQ(triangles_intersect(a, b), r) << k;
+    ASSERT_EQ(triangles_intersect(b, a), detail::triangles_intersect_without_shortcuts(b, a)) << k;
+  }
+  EXPECT_GT(pairs, 50000);
+  EXPECT_GT(meet, pairs / 10);
+  EXPECT_LT(meet, 9 * pairs / 10);
+}
+
 // Two disjoint triangles of a cylinder's cap whose corners include nearly collinear Steiner
 // points along a radius: a floating-point 2D orientation called them meeting, and the tet
 // input refused the mesh TetGen had made.

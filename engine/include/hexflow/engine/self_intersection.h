@@ -20,4 +20,10 @@ SelfIntersections find_self_intersections(const TriSurface& surface);
 /// Whether two triangles intersect beyond their shared vertices (given as local index pairs).
 bool triangles_intersect(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b);
 
+namespace detail {
+/// The same answer without the projection shortcuts that prove most nearby pairs apart cheaply:
+/// the reference the tests hold them to.
+bool triangles_intersect_without_shortcuts(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b);
+}  // namespace detail
+
 }  // namespace hexflow
