@@ -52,13 +52,46 @@ std::vector<index_t> order_by_key(std::span<const std::uint64_t> key) {
   return order;
 }
 
-std::vector<index_t> rank_by_key(std::span<const std::uint64_t> key) {
-  const std::vector<index_t> order = order_by_key(key);
+std::vector<index_t> rank_by_key(std::span<const std::uint64_t> key) { return inverse_permutation(order_by_key(key)); }
+
+std::vector<index_t> inverse_permutation(std::span<const index_t> order) {
   std::vector<index_t> rank(order.size());
   oneapi::tbb::parallel_for(Range(0, order.size(), kGrainCheap), [&](const Range& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) rank[order[i]] = static_cast<index_t>(i);
   });
   return rank;
+}
+
+MortonRenumbering renumber_along_morton(const TetMesh& mesh) {
+  MortonRenumbering m;
+  const std::size_t nv = mesh.points.size(), nt = mesh.tets.size();
+  const MortonCoder code(bounding_box(mesh.points));
+  std::vector<std::uint64_t> key(nv);
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) key[i] = code(mesh.points[i]);
+  });
+  m.old_vertex = order_by_key(key);
+  m.new_vertex = inverse_permutation(m.old_vertex);
+  key.resize(nt);
+  oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const Tet& q = mesh.tets[t];
+      key[t] = code((mesh.points[q[0]] + mesh.points[q[1]] + mesh.points[q[2]] + mesh.points[q[3]]) * 0.25);
+    }
+  });
+  m.old_tet = order_by_key(key);
+  m.new_tet = inverse_permutation(m.old_tet);
+  std::vector<std::uint64_t>().swap(key);
+  m.mesh.points.resize(nv);
+  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) m.mesh.points[i] = mesh.points[m.old_vertex[i]];
+  });
+  m.mesh.tets.resize(nt);
+  oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t)
+      for (unsigned k = 0; k < 4; ++k) m.mesh.tets[t][k] = m.new_vertex[mesh.tets[m.old_tet[t]][k]];
+  });
+  return m;
 }
 
 }  // namespace hexflow

@@ -141,7 +141,9 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
 
   flow::function_node<flow::continue_msg, InputMsg> tet_input(g, serial, [&](flow::continue_msg) {
     run.timed(Stage::TetInput, [&] {
-      out.input = load_tet_input(input, options.input);
+      TetInputOptions in = options.input;
+      in.renumber = true;  // nothing the pipeline writes names an input vertex or tet
+      out.input = load_tet_input(input, in);
       if (options.max_memory_bytes > 0) {
         const std::size_t need = estimated_peak_bytes(out.input.mesh.tets.size());
         if (need > options.max_memory_bytes)
@@ -167,7 +169,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     run.timed(Stage::FrameField, [&] {
       kernels::FrameFieldParams p;
       p.size = options.size;
-      if (!options.size_field.empty()) p.vertex_size = evaluate_size_field(options.size_field, out.input.mesh);
+      if (!options.size_field.empty()) p.vertex_size = evaluate_size_field(options.size_field, out.input.mesh, out.input.file_vertex);
       out.field = kernels::compute_frame_field(out.input.mesh, run.adjacency, p);
       double sum = 0;
       for (double h : out.field.size) sum += h;

@@ -67,9 +67,15 @@ std::vector<double> file_field(const std::string& path, const TetMesh& mesh) {
 }
 }  // namespace
 
-std::vector<double> evaluate_size_field(const std::string& spec, const TetMesh& mesh) {
+std::vector<double> evaluate_size_field(const std::string& spec, const TetMesh& mesh,
+                                        std::span<const index_t> file_vertex) {
   if (spec.starts_with("linear:")) return linear_field(spec, mesh);
-  return file_field(spec, mesh);
+  std::vector<double> h = file_field(spec, mesh);
+  if (file_vertex.empty()) return h;
+  HEXFLOW_ASSERT(file_vertex.size() == h.size());
+  std::vector<double> renumbered(h.size());
+  for (std::size_t v = 0; v < h.size(); ++v) renumbered[v] = h[file_vertex[v]];
+  return renumbered;
 }
 
 }  // namespace hexflow::graph

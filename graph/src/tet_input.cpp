@@ -5,6 +5,7 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/self_intersection.h"
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/tetgen/tetrahedralize.h"
@@ -94,7 +95,22 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
                            " hexahedra, prisms or pyramids: a tetrahedral mesh is needed");
     in.mesh = to_tet_mesh(m);
   }
-  in.flipped_tets = validate_tet_mesh(in.mesh, path.string(), &in.adjacency);
+  if (!options.renumber) {
+    in.flipped_tets = validate_tet_mesh(in.mesh, path.string(), &in.adjacency);
+  } else {
+    TetMesh file_order = std::move(in.mesh);
+    MortonRenumbering r = renumber_along_morton(file_order);
+    in.mesh = std::move(r.mesh);
+    in.file_vertex = std::move(r.old_vertex);
+    try {
+      in.flipped_tets = validate_tet_mesh(in.mesh, path.string(), &in.adjacency);
+    } catch (const InputError&) {
+      // The same check in the file's numbering, so that the error names its first bad tet or
+      // vertex as the file numbers them (a failing check on one numbering fails on the other).
+      validate_tet_mesh(file_order, path.string(), nullptr);
+      throw;
+    }
+  }
   in.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return in;
 }

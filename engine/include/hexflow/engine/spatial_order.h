@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hexflow/engine/geometry.h"
+#include "hexflow/engine/tet_mesh.h"
 
 namespace hexflow {
 
@@ -24,5 +25,20 @@ std::vector<index_t> order_by_key(std::span<const std::uint64_t> key);
 
 /// The inverse of order_by_key: each element's position in that order.
 std::vector<index_t> rank_by_key(std::span<const std::uint64_t> key);
+
+/// The inverse of a permutation (order[i] = old index of new element i -> new index of each).
+std::vector<index_t> inverse_permutation(std::span<const index_t> order);
+
+/// A tet mesh renumbered along the Morton curve of its bounding box: vertices by position, tets
+/// by centroid, ties by the old number, each tet keeping its corner order (and orientation).
+/// Meshes from files and from TetGen are seldom numbered so, and every kernel that reads a
+/// tet's or a vertex's neighbours then misses the cache (the 1 M engine block as TetGen numbers
+/// it: 10% slower end to end). Deterministic: it depends on the coordinates and the old numbering.
+struct MortonRenumbering {
+  TetMesh mesh;
+  std::vector<index_t> old_vertex, old_tet;  ///< new -> old
+  std::vector<index_t> new_vertex, new_tet;  ///< old -> new
+};
+MortonRenumbering renumber_along_morton(const TetMesh& mesh);
 
 }  // namespace hexflow

@@ -2,6 +2,7 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/engine/tet_mesh.h"
@@ -11,10 +12,15 @@ namespace hexflow::graph {
 struct TetInputOptions {
   double surface_target_edge = 0;  ///< for surface inputs: TetGen target edge (0 = surface average)
   double surface_quality = 1.414;  ///< TetGen radius-edge bound (0 = none)
+  /// Renumber the mesh along a Morton curve (engine/spatial_order.h): for callers whose output
+  /// names no input vertex or tet (the pipeline), where it makes every later stage's neighbour
+  /// reads cache-friendly. Errors still name the file's vertices and tets.
+  bool renumber = false;
 };
 
 struct TetInput {
   TetMesh mesh;                  ///< positively oriented, no degenerate tets, manifold facets
+  std::vector<index_t> file_vertex;  ///< renumbered: mesh vertex -> the file's (else empty)
   bool from_surface = false;     ///< the input was a surface, tetrahedralized here
   std::size_t surface_triangles = 0;
   double target_edge = 0;        ///< TetGen's target edge (surface inputs)
