@@ -323,20 +323,22 @@ class ConstraintMatrix {
   // columns near the one that numbered it. (Morton order of the centroids left the A^T gather
   // waiting on memory half of its time: a triangle's three edges reach it far apart.)
   void number_rows(const MeshTriangles& tris, const std::vector<TriId>& regular, const EdgeTransport& transport) {
-    std::vector<std::uint64_t> pairs(3 * num_tris_);
+    // A triangle is first reached at its smallest column: the order is that of (smallest
+    // column, k), one key per triangle (sorting the 3 (column, k) incidences and keeping each
+    // triangle's first gave the same order at three times the sort).
+    std::vector<std::uint64_t> first(num_tris_);
     oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
-      for (std::size_t k = rr.begin(); k != rr.end(); ++k)
-        for (std::size_t role = 0; role < 3; ++role)
-          pairs[3 * k + role] = (std::uint64_t{col_of_edge_[tris.edges[regular[k]][role]]} << 32) | k;
+      for (std::size_t k = rr.begin(); k != rr.end(); ++k) {
+        const auto& e = tris.edges[regular[k]];
+        const index_t c = std::min({col_of_edge_[e[0]], col_of_edge_[e[1]], col_of_edge_[e[2]]});
+        first[k] = (std::uint64_t{c} << 32) | k;
+      }
     });
-    oneapi::tbb::parallel_sort(pairs.begin(), pairs.end());  // unique keys: deterministic
-    std::vector<index_t> order;
-    order.reserve(num_tris_);
-    std::vector<std::uint8_t> seen(num_tris_, 0);
-    for (std::uint64_t pr : pairs) {
-      const std::size_t k = pr & 0xffffffffu;
-      if (!seen[k]) seen[k] = 1, order.push_back(static_cast<index_t>(k));
-    }
+    oneapi::tbb::parallel_sort(first.begin(), first.end());  // unique keys: deterministic
+    std::vector<index_t> order(num_tris_);
+    oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
+      for (std::size_t k = rr.begin(); k != rr.end(); ++k) order[k] = static_cast<index_t>(first[k] & 0xffffffffu);
+    });
     tri_cols_.resize(num_tris_);
     tri_rot_.resize(num_tris_);
     oneapi::tbb::parallel_for(Range(0, num_tris_, kGrainCheap), [&](const Range& rr) {
