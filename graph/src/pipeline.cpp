@@ -13,6 +13,7 @@
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/resources.h"
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/graph/frames_stage.h"
@@ -226,6 +227,14 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
       kernels::TPrimeParams tp;
       tp.h = out.target_size;
       out.tprime = kernels::constrained_delaunay(out.remesh.border.points, out.remesh.border.tris, tp);
+      // TetGen numbers T' in its insertion order: along a Morton curve the matching's, the
+      // selection's and the check's neighbour reads hit the cache (the output's vertices are
+      // T''s, so it comes out so numbered too).
+      MortonRenumbering r = renumber_along_morton(out.tprime.mesh);
+      out.tprime.mesh = std::move(r.mesh);
+      std::vector<index_t> source(r.old_vertex.size());
+      for (std::size_t v = 0; v < source.size(); ++v) source[v] = out.tprime.source_point[r.old_vertex[v]];
+      out.tprime.source_point = std::move(source);
       if (run.dumping()) io::write_medit(run.dump("tprime.mesh"), to_hexdom(out.tprime.mesh), io::WriteOptions{options.force});
     });
     return TPrimeMsg{};
