@@ -65,12 +65,12 @@ struct PipelineOptions {
 };
 
 struct PipelineResult {
-  TetInput input;
+  TetInput input;  ///< renumbered along a Morton curve (input.file_vertex maps back to the file)
   std::size_t boundary_triangles = 0;
   kernels::FrameFieldResult field;
   PointSetStage pointset;
   kernels::RemeshResult remesh;
-  kernels::TPrimeResult tprime;
+  kernels::TPrimeResult tprime;  ///< renumbered along a Morton curve after TetGen (source_point follows)
   std::size_t candidates = 0, selected = 0;
   kernels::RecombineResult recombined;
   kernels::MeshCheckResult check;    ///< of the output mesh (against T' as a partition of its tets)
