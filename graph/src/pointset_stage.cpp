@@ -22,7 +22,7 @@ std::size_t count_set(const std::vector<std::uint8_t>& v) {
 
 ParamSupport prepare_param_support(const TetMesh& mesh, const TetAdjacency& adjacency,
                                    const kernels::FrameInput& frames) {
-  kernels::check_frames(frames, mesh.points.size());
+  kernels::check_frames(frames, mesh.points);
   ParamSupport s{mesh, adjacency, build_mesh_edges(mesh), {}, {}, {}, 0};
   s.triangles = kernels::build_mesh_triangles(mesh, adjacency, s.edges);
   s.transport = kernels::compute_edge_transport(mesh.points, s.edges, frames);

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "hexflow/datasets/structured_grid.h"
@@ -236,12 +237,20 @@ TEST(Pgp, PgpSingularTriangleFollowsDefinitionThree) {
 TEST(Pgp, RejectsNonFiniteFrames) {
   Field f(datasets::make_structured_grid(1, 1, 1, 1.0), Eigen::Matrix3d::Identity(), 1.0);
   f.size[3] = std::nan("");
-  EXPECT_THROW(kernels::check_frames(f.frames(), f.mesh.points.size()), GeometryError);
+  EXPECT_THROW(kernels::check_frames(f.frames(), f.mesh.points), GeometryError);
   f.size[3] = 0;
-  EXPECT_THROW(kernels::check_frames(f.frames(), f.mesh.points.size()), GeometryError);
+  try {
+    kernels::check_frames(f.frames(), f.mesh.points);
+    ADD_FAILURE() << "a zero size passed";
+  } catch (const GeometryError& e) {  // named by id and position (the pipeline renumbers)
+    const Vec3& p = f.mesh.points[3];
+    char at[96];
+    std::snprintf(at, sizeof at, "vertex 3 at (%g, %g, %g)", p.x(), p.y(), p.z());
+    EXPECT_NE(std::string(e.what()).find(at), std::string::npos) << e.what();
+  }
   f.size[3] = 1;
-  EXPECT_NO_THROW(kernels::check_frames(f.frames(), f.mesh.points.size()));
-  EXPECT_THROW(kernels::check_frames(f.frames(), 3), GeometryError);
+  EXPECT_NO_THROW(kernels::check_frames(f.frames(), f.mesh.points));
+  EXPECT_THROW(kernels::check_frames(f.frames(), std::span<const Vec3>(f.mesh.points).first(3)), GeometryError);
 }
 
 }  // namespace

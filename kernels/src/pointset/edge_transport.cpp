@@ -3,6 +3,7 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "hexflow/engine/errors.h"
@@ -12,17 +13,23 @@ namespace hexflow::kernels {
 
 using Range = oneapi::tbb::blocked_range<std::size_t>;
 
-void check_frames(const FrameInput& frames, std::size_t num_vertices) {
+void check_frames(const FrameInput& frames, std::span<const Vec3> points) {
+  const std::size_t num_vertices = points.size();
   if (frames.rotation.size() != num_vertices || frames.size.size() != num_vertices)
     throw GeometryError("frame field has " + std::to_string(frames.rotation.size()) + " rotations and " +
                         std::to_string(frames.size.size()) + " sizes for " + std::to_string(num_vertices) +
                         " vertices");
+  // Named by position too: the pipeline's mesh is renumbered, its vertex ids are not the file's.
+  auto vertex = [&](std::size_t v) {
+    char at[96];
+    std::snprintf(at, sizeof at, " at (%g, %g, %g)", points[v].x(), points[v].y(), points[v].z());
+    return "vertex " + std::to_string(v) + at;
+  };
   for (std::size_t v = 0; v < num_vertices; ++v) {
     if (!(std::isfinite(frames.size[v]) && frames.size[v] > 0))
-      throw GeometryError("frame size of vertex " + std::to_string(v) + " is " + std::to_string(frames.size[v]) +
+      throw GeometryError("frame size of " + vertex(v) + " is " + std::to_string(frames.size[v]) +
                           " (must be positive and finite)");
-    if (!frames.rotation[v].allFinite())
-      throw GeometryError("frame rotation of vertex " + std::to_string(v) + " is not finite");
+    if (!frames.rotation[v].allFinite()) throw GeometryError("frame rotation of " + vertex(v) + " is not finite");
   }
 }
 

@@ -30,7 +30,8 @@ inline CubeRotation rotation_from(const MeshEdges& edges, const std::vector<Cube
 }
 
 /// Rejects frames that are not usable (size count mismatch, non-finite or non-positive sizes,
-/// non-finite rotations): throws GeometryError naming the first bad vertex.
-void check_frames(const FrameInput& frames, std::size_t num_vertices);
+/// non-finite rotations; one of each per point): throws GeometryError naming the first bad
+/// vertex, by id and position.
+void check_frames(const FrameInput& frames, std::span<const Vec3> points);
 
 }  // namespace hexflow::kernels
