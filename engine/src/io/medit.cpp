@@ -2,8 +2,10 @@
 // reference number after every record. Keywords are case-sensitive, as in libMeshb.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <string_view>
 
+#include "io/detail/parallel_records.h"
 #include "io/detail/text_scanner.h"
 #include "io/detail/text_writer.h"
 #include "hexflow/engine/io/mesh_io.h"
@@ -111,6 +113,23 @@ class MeditReader {
     auto& pts = out_.mesh.points;
     pts.resize(n);
     sc_.begin_section("section Vertices", n);
+    if (n >= detail::kParallelRecords) {
+      const auto done = detail::parse_records(sc_.rest(), sc_.classes(), n, 4, [&](std::size_t r, std::size_t f, std::string_view t) {
+        if (f == 3) {
+          std::int64_t ref;
+          return detail::parse_int(t, ref);
+        }
+        double x;
+        if (!detail::parse_double(t, x) || !std::isfinite(x)) return false;
+        pts[r][static_cast<Eigen::Index>(f)] = x;
+        return true;
+      });
+      if (done) {
+        sc_.advance(done->bytes, done->lines);
+        sc_.end_section();
+        return;
+      }
+    }
     for (std::size_t i = 0; i < n; ++i) {
       sc_.set_read(i);
       const double x = sc_.real("coordinate");
@@ -129,8 +148,28 @@ class MeditReader {
     const std::size_t n = sc_.declared_count(plural(type), 2 * (N + 1));
     const std::span<const std::uint8_t> perm = cell_info(type).to_gmsh;
     const std::string expected = fmt::format("{} vertex indices", N);
-    dst.reserve(dst.size() + n);  // reserve, not resize: no zero-filling of 160 MB for 10 M tets
     sc_.begin_section(fmt::format("section {}", kw), n);
+    if (n >= detail::kParallelRecords) {
+      const std::size_t first = dst.size();
+      dst.resize(first + n);
+      const auto done = detail::parse_records(sc_.rest(), sc_.classes(), n, N + 1, [&](std::size_t r, std::size_t f, std::string_view t) {
+        if (f == N) {
+          std::int64_t ref;
+          return detail::parse_int(t, ref);
+        }
+        std::uint64_t v;
+        if (!detail::parse_uint(t, v) || v < 1 || v > nverts) return false;
+        dst[first + r][perm[f]] = static_cast<index_t>(v - 1);
+        return true;
+      });
+      if (done) {
+        sc_.advance(done->bytes, done->lines);
+        sc_.end_section();
+        return;
+      }
+      dst.resize(first);  // the serial reader names what was wrong
+    }
+    dst.reserve(dst.size() + n);  // reserve, not resize: no zero-filling of 160 MB for 10 M tets
     for (std::size_t i = 0; i < n; ++i) {
       sc_.set_read(i);
       std::array<index_t, N> c;

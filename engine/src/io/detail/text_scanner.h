@@ -190,6 +190,15 @@ class TextScanner {
   }
 
   std::size_t line() const { return tok_line_; }  ///< line of the last token returned
+  std::string_view rest() const { return {pos_, static_cast<std::size_t>(end_ - pos_)}; }  ///< what is left
+  const std::uint8_t* classes() const { return cls_; }  ///< the byte classes (kChar*) in use
+  /// Moves past `bytes` of rest() holding `lines` line ends, its last byte ending a token (a
+  /// section parsed elsewhere: parallel_records.h).
+  void advance(std::size_t bytes, std::size_t lines) {
+    pos_ += bytes;
+    line_ += lines;
+    tok_line_ = line_;
+  }
   std::size_t remaining() const { return static_cast<std::size_t>(end_ - pos_); }
   std::size_t offset() const { return static_cast<std::size_t>(pos_ - begin_); }
   const std::string& file() const { return file_; }
