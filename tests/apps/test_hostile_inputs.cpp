@@ -154,6 +154,19 @@ TEST_F(HostileInputs, MalformedFilesAreRefusedInOneLine) {
                                          "3 0 0 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n"));
 }
 
+// A solid far thinner than its point spacing everywhere (a hexahedron with one corner pulled
+// 1.5 million units away, found by the fuzzer): the restricted Delaunay surface of its boundary
+// points stays empty, and the refinement stops after a few rounds with a message (it used to
+// run 64 rounds over 540 k far samples, 35 s, then fail on no volume).
+TEST_F(HostileInputs, SolidThinnerThanThePointSpacingIsRefusedQuickly) {
+  const std::string needle = write_text("needle.off", "OFF\n8 6 12\n0 0 0\n1 0 0\n1 1555555 0\n0 1 0\n0 0 1\n1 0 1\n"
+                                                      "1 1 4\n0 1 1\n4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n"
+                                                      "4 2 3 7 6\n4 3 0 4 7\n");
+  expect_refused(needle);
+  const test::CliRun r = test::run_hexflow({"mesh", needle, "-o", path("out.mesh")});
+  EXPECT_NE(r.err.find("has no facet after 8 rounds"), std::string::npos) << r.err;
+}
+
 // Tet meshes whose parts overlap, or touch along a face without sharing its vertices: each part
 // is valid, their union's boundary crosses itself (TetGen did not return on the first one).
 TEST_F(HostileInputs, OverlappingOrUnweldedTetPartsAreRefused) {

@@ -35,6 +35,8 @@ using detail::SolidClassifier;
 // Jitter of the seeds for the Delaunay combinatorics (x h): far above rounding noise, far below
 // any distance that matters.
 constexpr double kJitter = 1e-6;
+// Refinement rounds in a row whose restricted Delaunay surface is empty before giving up.
+constexpr int kMaxEmptyRounds = 8;
 
 // Distance from every point to a triangle set, in parallel (each slot written by one task).
 std::vector<double> distances(const std::vector<Vec3>& queries, const TriangleBvh& tree) {
@@ -139,6 +141,12 @@ Vec3 defect_centre(const RestrictedDelaunay& rdt, const std::vector<Vec3>& seeds
 std::string format_point(const Vec3& p) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
+  return buf;
+}
+
+std::string format_length(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
   return buf;
 }
 
@@ -251,7 +259,7 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   const std::vector<Vec3> samples = sample_triangles(in.boundary.points, in.boundary.tris, res.epsilon);
   res.samples = samples.size();
   const double batch = params.batch_spacing * res.h;
-  int refine_rounds = 0, repair_rounds = 0;
+  int refine_rounds = 0, repair_rounds = 0, empty_rounds = 0;
   RestrictedDelaunay rdt;
   TriangleBvh border_tree;  // of rdt.tris, as the trackers last saw them
   detail::SampleToBorder to_border(samples);
@@ -295,6 +303,16 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
                 [&] { return detail::restricted_delaunay(seeds, solid, kJitter * res.h); });
     ++res.rounds;
     progress_tick();
+    // No facet at all: every Voronoi vertex of the seeds lies on one side of dT, as when the
+    // solid is far thinner than the seed spacing everywhere (a needle of width 1 at h = 3600:
+    // 64 empty rounds of 540 k far samples took 35 s, then no volume). Seeds no closer than
+    // epsilon / 2 cannot change that for long.
+    empty_rounds = rdt.tris.empty() ? empty_rounds + 1 : 0;
+    if (empty_rounds == kMaxEmptyRounds)
+      throw GeometryError("the restricted Delaunay surface of the " + std::to_string(seeds.size()) +
+                          " boundary points has no facet after " + std::to_string(kMaxEmptyRounds) +
+                          " rounds: the solid is much thinner than the point spacing (h = " + format_length(res.h) +
+                          ") everywhere; mesh it with a smaller --size");
     // A non-manifold spot is repaired before anything else: the surface must be valid.
     const std::vector<detail::ManifoldDefect> defects = detail::find_manifold_defects(rdt.tris, seeds.size());
     if (res.rounds == 1 || defects.empty())
