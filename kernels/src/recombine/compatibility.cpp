@@ -7,6 +7,7 @@
 #include "hexflow/engine/bits.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
+#include "detail/cell_shape.h"
 
 namespace hexflow::kernels {
 
@@ -65,7 +66,8 @@ bool share_tet(const Candidate& a, const Candidate& b) {
 }
 
 // Whether corner pair (i, j) of `c` is one of the face diagonals it carries.
-bool carries_diagonal(const Candidate& c, const CornerTables& t, int i, int j) {
+template <class C>
+bool carries_diagonal(const C& c, const CornerTables& t, int i, int j) {
   const int d = t.diag_of[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
   return d >= 0 && ((c.diagonals[static_cast<std::size_t>(d >> 1)] >> (d & 1)) & 1u);
 }
@@ -77,25 +79,34 @@ std::uint32_t map_mask(std::uint32_t mask, const std::array<std::int8_t, 8>& fro
   return out;
 }
 
-}  // namespace
-
-bool incompatible(const Candidate& a, const Candidate& b) {
-  const int na = std::min(num_corners(a.type), 8), nb = std::min(num_corners(b.type), 8);  // (min: for the compiler)
-  // The shared corners, as positions in each cell (corner ids within a cell are distinct).
+// The corners two cells share, as positions in each (corner ids within a cell are distinct).
+struct SharedCorners {
   std::array<std::int8_t, 8> ab{}, ba{};  // position in the other cell; valid where shared
-  std::uint32_t sa = 0;  // a's shared corners
+  std::uint32_t sa = 0;                   // a's shared corners
+  int count = 0;
+};
+
+template <class A, class B>
+SharedCorners shared_corners(const A& a, const B& b) {
+  const int na = std::min(num_corners(a.type), 8), nb = std::min(num_corners(b.type), 8);  // (min: for the compiler)
+  SharedCorners s;
   for (int i = 0; i < na; ++i)
     for (int j = 0; j < nb; ++j)
       if (a.corners[static_cast<std::size_t>(i)] == b.corners[static_cast<std::size_t>(j)]) {
-        ab[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(j);
-        ba[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(i);
-        sa |= 1u << i;
+        s.ab[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(j);
+        s.ba[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(i);
+        s.sa |= 1u << i;
       }
-  // Every rule needs two shared corners at least (a shared tet or sliver four, a diagonal or a
-  // quad contact two); most pairs that meet at all meet at one corner only.
-  const int shared = popcount32(sa);
-  if (shared < 2) return false;
-  if (shared >= 4 && share_tet(a, b)) return true;
+  s.count = popcount32(s.sa);
+  return s;
+}
+
+// Rules 2-4, on the corners, type and diagonals of the two cells.
+template <class A, class B>
+bool diagonal_or_quad_conflict(const A& a, const B& b, const SharedCorners& s) {
+  const auto& ab = s.ab;
+  const auto& ba = s.ba;
+  const std::uint32_t sa = s.sa;
   const CornerTables &ta = tables(a.type), &tb = tables(b.type);
   // Rule 2: an edge of one cell is a face diagonal of the other; both its ends are shared.
   for (std::uint32_t m = sa; m != 0; m &= m - 1) {
@@ -125,6 +136,22 @@ bool incompatible(const Candidate& a, const Candidate& b) {
     }
   }
   return false;
+}
+
+}  // namespace
+
+bool incompatible(const Candidate& a, const Candidate& b) {
+  const SharedCorners s = shared_corners(a, b);
+  // Every rule needs two shared corners at least (a shared tet or sliver four, a diagonal or a
+  // quad contact two); most pairs that meet at all meet at one corner only.
+  if (s.count < 2) return false;
+  if (s.count >= 4 && share_tet(a, b)) return true;
+  return diagonal_or_quad_conflict(a, b, s);
+}
+
+bool detail::incompatible_shapes(const detail::CellShape& a, const detail::CellShape& b) {
+  const SharedCorners s = shared_corners(a, b);
+  return s.count >= 2 && diagonal_or_quad_conflict(a, b, s);
 }
 
 }  // namespace hexflow::kernels

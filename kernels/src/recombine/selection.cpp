@@ -12,6 +12,7 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/kernels/recombine/recombine.h"
+#include "detail/cell_shape.h"
 
 namespace hexflow::kernels {
 
@@ -63,18 +64,30 @@ std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<cons
 std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted) {
   const std::size_t n = sorted.size();
   HEXFLOW_ASSERT(n < kInvalid);
-  // Tets named by the candidates (core tets and face slivers): the owner arrays' size.
-  const std::size_t num_tets = oneapi::tbb::parallel_reduce(
-      oneapi::tbb::blocked_range<std::size_t>(0, n, kGrainCheap), std::size_t{0},
-      [&](const oneapi::tbb::blocked_range<std::size_t>& r, std::size_t m) {
+  // Tets named by the candidates (core tets and face slivers): the owner arrays' size; and the
+  // fewest core tets of a candidate, which bounds the number of accepted cells (they share none).
+  struct TetRange {
+    std::size_t num_tets = 0, min_core = 8;
+  };
+  const TetRange tr = oneapi::tbb::parallel_reduce(
+      oneapi::tbb::blocked_range<std::size_t>(0, n, kGrainCheap), TetRange{},
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r, TetRange m) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          for (TetId t : sorted[i].tets) m = t == kInvalid ? m : std::max<std::size_t>(m, std::size_t{t} + 1);
-          for (TetId t : sorted[i].slivers) m = t == kInvalid ? m : std::max<std::size_t>(m, std::size_t{t} + 1);
+          for (TetId t : sorted[i].tets) m.num_tets = t == kInvalid ? m.num_tets : std::max<std::size_t>(m.num_tets, std::size_t{t} + 1);
+          for (TetId t : sorted[i].slivers) m.num_tets = t == kInvalid ? m.num_tets : std::max<std::size_t>(m.num_tets, std::size_t{t} + 1);
+          m.min_core = std::min<std::size_t>(m.min_core, sorted[i].num_tets);
         }
         return m;
       },
-      [](std::size_t a, std::size_t b) { return std::max(a, b); });
-  // The accepted candidates at each vertex: only a committing candidate writes them, at its own
+      [](TetRange a, TetRange b) { return TetRange{std::max(a.num_tets, b.num_tets), std::min(a.min_core, b.min_core)}; });
+  const std::size_t num_tets = tr.num_tets;
+  // The shapes of the accepted cells, in the order they were accepted (a slot taken by an atomic
+  // counter: its position varies with the threads, never what is stored or decided). Untouched
+  // pages of the bound cost nothing.
+  const std::size_t max_accepted = tr.min_core >= 2 ? std::min(n, num_tets / tr.min_core + 1) : n;
+  NoInitVector<detail::CellShape> shapes(max_accepted);
+  std::atomic<index_t> num_accepted{0};
+  // The accepted cells (their shape slots) at each vertex: only a committing candidate writes them, at its own
   // vertices, and no other candidate committing in the same round shares a vertex with it (each
   // won its vertices' reservations), so no other reads or writes those rows then. One cache line
   // per vertex holds the first 16 (a hex-dominant mesh has 8 cells at most vertices, 14 at the
@@ -117,36 +130,68 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
     }
     return false;
   };
-  // The full test of Algorithm 2 against the accepted cells at h's corners.
+  // The full test of Algorithm 2 against the accepted cells at h's corners. A cell listed at k of
+  // them shares exactly those k corners with h, and every rule needs two: counted from the rows
+  // alone, the cells meeting h at one corner are skipped without a look at their shapes. No
+  // accepted cell shares a tet with h here (it would have sunk h in this round's first pass, and
+  // none accepted in this round shares a vertex with h), so rules 2-4 decide.
   auto conflicts = [&](index_t h) {
     const Candidate& c = sorted[h];
     const auto cc = corners_of(c);
-    auto test = [&](std::size_t ci, index_t g) {
-      // A neighbour on several corners of c is tested at the first of them only.
-      const auto gc = corners_of(sorted[g]);
-      for (std::size_t j = 0; j < ci; ++j)
-        if (std::find(gc.begin(), gc.end(), cc[j]) != gc.end()) return false;
-      return incompatible(c, sorted[g]);
-    };
-    for (std::size_t ci = 0; ci < cc.size(); ++ci) {
-      const AcceptedAt& row = accepted_at[cc[ci]];
-      for (index_t g : row.g) {
-        if (g == kInvalid) break;
-        if (test(ci, g)) return true;
+    const detail::CellShape hs = detail::shape_of(c);
+    auto for_each_at = [&](auto&& f) {
+      for (index_t v : cc) {
+        const AcceptedAt& row = accepted_at[v];
+        for (index_t g : row.g) {
+          if (g == kInvalid) break;
+          f(g);
+        }
+        if (row.g.back() != kInvalid)
+          for (index_t g : overflow[v]) f(g);
       }
-      if (row.g.back() != kInvalid)
-        for (index_t g : overflow[cc[ci]])
-          if (test(ci, g)) return true;
+    };
+    std::size_t entries = 0;
+    for_each_at([&](index_t) { ++entries; });
+    constexpr std::size_t kSlots = 128;  // a power of 2, at most half full
+    if (entries > kSlots / 2) {
+      std::vector<index_t> all;
+      all.reserve(entries);
+      for_each_at([&](index_t g) { all.push_back(g); });
+      std::sort(all.begin(), all.end());
+      for (std::size_t i = 0, j; i < all.size(); i = j) {
+        for (j = i + 1; j < all.size() && all[j] == all[i];) ++j;
+        if (j - i >= 2 && detail::incompatible_shapes(hs, shapes[all[i]])) return true;
+      }
+      return false;
     }
+    std::array<index_t, kSlots> key;
+    key.fill(kInvalid);
+    std::array<std::uint8_t, kSlots> count{};
+    std::array<std::uint8_t, kSlots / 2> used;  // the slots taken, in order
+    std::size_t num_used = 0;
+    for_each_at([&](index_t g) {
+      std::size_t i = (g * 2654435761u) >> 25;  // Fibonacci hash to 7 bits
+      while (key[i] != kInvalid && key[i] != g) i = (i + 1) & (kSlots - 1);
+      if (key[i] == kInvalid) {
+        key[i] = g;
+        used[num_used++] = static_cast<std::uint8_t>(i);
+      }
+      ++count[i];
+    });
+    for (std::size_t u = 0; u < num_used; ++u)
+      if (count[used[u]] >= 2 && detail::incompatible_shapes(hs, shapes[key[used[u]]])) return true;
     return false;
   };
   auto accept = [&](index_t h) {
     const Candidate& c = sorted[h];
+    const index_t slot = num_accepted.fetch_add(1, std::memory_order_relaxed);
+    HEXFLOW_ASSERT(slot < max_accepted);
+    shapes[slot] = detail::shape_of(c);
     for (index_t v : corners_of(c)) {
       auto& row = accepted_at[v].g;
       const auto free = std::find(row.begin(), row.end(), kInvalid);
-      if (free != row.end()) *free = h;
-      else overflow[v].push_back(h);
+      if (free != row.end()) *free = slot;
+      else overflow[v].push_back(slot);
     }
     for (int i = 0; i < c.num_tets; ++i)
       if (c.tets[static_cast<std::size_t>(i)] != kInvalid) set_owner(owners[c.tets[static_cast<std::size_t>(i)]].core, h);
