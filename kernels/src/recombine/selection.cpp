@@ -21,10 +21,13 @@ namespace {
 constexpr std::uint8_t kUndecided = 0, kIn = 1, kOut = 2;
 constexpr std::size_t kWindowPerThread = 2048;  // candidates per selection window and thread
 
-// The first accepted candidates at a vertex, kInvalid-terminated, in one cache line.
-struct alignas(64) AcceptedAt {
-  AcceptedAt() { g.fill(kInvalid); }
-  std::array<index_t, 16> g;
+// A vertex's cache line: the live candidate holding its reservation in this round, then the
+// first accepted cells at it (their shape slots), kInvalid-terminated. The reservation beside
+// the list: a round's passes read both, and a reservation array of its own (16 vertices per
+// line, touched all over by every round) had the two threads' stores sharing its lines.
+struct alignas(64) VertexRow {
+  index_t reserve;
+  std::array<index_t, 15> accepted;
 };
 
 struct TetOwners {
@@ -35,7 +38,7 @@ std::span<const index_t> corners_of(const Candidate& c) {
   return {c.corners.data(), static_cast<std::size_t>(num_corners(c.type))};
 }
 
-void atomic_min(std::atomic<index_t>& a, index_t x) {
+void atomic_min(std::atomic_ref<index_t> a, index_t x) {
   index_t cur = a.load(std::memory_order_relaxed);
   while (x < cur && !a.compare_exchange_weak(cur, x, std::memory_order_relaxed)) {
   }
@@ -89,10 +92,18 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   std::atomic<index_t> num_accepted{0};
   // The accepted cells (their shape slots) at each vertex: only a committing candidate writes them, at its own
   // vertices, and no other candidate committing in the same round shares a vertex with it (each
-  // won its vertices' reservations), so no other reads or writes those rows then. One cache line
-  // per vertex holds the first 16 (a hex-dominant mesh has 8 cells at most vertices, 14 at the
-  // most seen); the rest go to an overflow list.
-  std::vector<AcceptedAt> accepted_at(num_vertices);
+  // won its vertices' reservations), so no other reads or writes those rows then. A vertex's line
+  // holds the first 15 (a hex-dominant mesh has 8 cells at most vertices, 14 at the most seen);
+  // the rest go to an overflow list.
+  NoInitVector<VertexRow> rows(num_vertices);
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, num_vertices, kGrainCheap),
+                            [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t v = r.begin(); v != r.end(); ++v) {
+                                rows[v].reserve = kInvalid;
+                                rows[v].accepted.fill(kInvalid);
+                              }
+                            });
+  auto reservation = [&](index_t v) { return std::atomic_ref<index_t>(rows[v].reserve); };
   std::vector<std::vector<index_t>> overflow(num_vertices);
   // The accepted owner of each tet (as a core tet, as a face sliver): written in the commit pass,
   // read only in the reservation pass after its barrier. Candidates sharing a tet share its
@@ -103,8 +114,6 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   auto owner = [](index_t& o) { return std::atomic_ref<index_t>(o).load(std::memory_order_relaxed); };
   auto set_owner = [](index_t& o, index_t h) { std::atomic_ref<index_t>(o).store(h, std::memory_order_relaxed); };
   std::vector<std::uint8_t> state(n, kUndecided);
-  auto reserve = std::make_unique<std::atomic<index_t>[]>(num_vertices);
-  for (index_t v = 0; v < num_vertices; ++v) reserve[v].store(kInvalid, std::memory_order_relaxed);
 
   // An accepted candidate g that is incompatible with h sinks h at once, whatever h's other
   // neighbours do: incompatible() needs two shared corners (its first test), so g shares a vertex
@@ -141,12 +150,12 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
     const detail::CellShape hs = detail::shape_of(c);
     auto for_each_at = [&](auto&& f) {
       for (index_t v : cc) {
-        const AcceptedAt& row = accepted_at[v];
-        for (index_t g : row.g) {
+        const auto& row = rows[v].accepted;
+        for (index_t g : row) {
           if (g == kInvalid) break;
           f(g);
         }
-        if (row.g.back() != kInvalid)
+        if (row.back() != kInvalid)
           for (index_t g : overflow[v]) f(g);
       }
     };
@@ -188,7 +197,7 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
     HEXFLOW_ASSERT(slot < max_accepted);
     shapes[slot] = detail::shape_of(c);
     for (index_t v : corners_of(c)) {
-      auto& row = accepted_at[v].g;
+      auto& row = rows[v].accepted;
       const auto free = std::find(row.begin(), row.end(), kInvalid);
       if (free != row.end()) *free = slot;
       else overflow[v].push_back(slot);
@@ -226,20 +235,20 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
                                       state[h] = kOut;
                                       continue;
                                     }
-                                    for (index_t v : corners_of(sorted[h])) reserve[v].store(h, std::memory_order_relaxed);
+                                    for (index_t v : corners_of(sorted[h])) reservation(v).store(h, std::memory_order_relaxed);
                                   }
                                 });
       oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
         const index_t h = live[k];
         if (state[h] != kUndecided) return;
         for (index_t v : corners_of(sorted[h]))
-          if (reserve[v].load(std::memory_order_relaxed) > h) atomic_min(reserve[v], h);
+          if (reservation(v).load(std::memory_order_relaxed) > h) atomic_min(reservation(v), h);
       });
       oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
         const index_t h = live[k];
         if (state[h] != kUndecided) return;
         for (index_t v : corners_of(sorted[h]))
-          if (reserve[v].load(std::memory_order_relaxed) != h) return;  // an earlier neighbour is undecided
+          if (reservation(v).load(std::memory_order_relaxed) != h) return;  // an earlier neighbour is undecided
         state[h] = conflicts(h) ? kOut : kIn;
         if (state[h] == kIn) accept(h);
       });
