@@ -19,7 +19,8 @@ namespace hexflow::kernels {
 namespace {
 
 constexpr std::uint8_t kUndecided = 0, kIn = 1, kOut = 2;
-constexpr std::size_t kWindowPerThread = 2048;  // candidates per selection window and thread
+// Candidates per selection window: at least kMinWindow, and kWindowPerThread per thread beyond.
+constexpr std::size_t kMinWindow = 2048, kWindowPerThread = 512;
 
 // A vertex's cache line: the live candidate holding its reservation in this round, then the
 // first accepted cells at it (their shape slots), kInvalid-terminated. The reservation beside
@@ -211,10 +212,12 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   // Windows of the sorted list bound the wasted reservations; every candidate before a window
   // is decided when it starts, so a win inside the window means all earlier neighbours are done.
   // Small windows: most candidates are sunk by a cell accepted in an earlier window, without a
-  // reservation, and a round's vertices stay in cache (2.4 M candidates: 37 k per window took
-  // 1.0 s, 4 k 0.55 s). 2 k per thread keeps each round's parallel loops worth their barriers.
-  // (The window changes the work, never the result.)
-  const std::size_t window = kWindowPerThread * static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency());
+  // reservation, and a round's vertices stay in cache. On the 1 M block's T' (2.4 M candidates)
+  // windows of 1 k and 2 k took the same time, 4 k 8% more, 16 k 40% more, at 1 and 2 threads
+  // alike; the window grows with the threads only where each one's share would get too small
+  // for the barriers. (The window changes the work, never the result.)
+  const std::size_t window =
+      std::max(kMinWindow, kWindowPerThread * static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()));
   std::vector<index_t> live, next;
   for (std::size_t lo = 0; lo < n; lo += window) {
     const std::size_t hi = std::min(n, lo + window);
