@@ -2,6 +2,7 @@
 // per-vertex reservations (docs Sec. 9.4, variant B), which decides exactly the same set.
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/partitioner.h>
 #include <oneapi/tbb/parallel_reduce.h>
 #include <oneapi/tbb/task_arena.h>
 
@@ -209,57 +210,61 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
       if (s != kInvalid) set_owner(owners[s].sliver, h);
   };
 
-  // Windows of the sorted list bound the wasted reservations; every candidate before a window
-  // is decided when it starts, so a win inside the window means all earlier neighbours are done.
-  // Small windows: most candidates are sunk by a cell accepted in an earlier window, without a
-  // reservation, and a round's vertices stay in cache. On the 1 M block's T' (2.4 M candidates)
-  // windows of 1 k and 2 k took the same time, 4 k 8% more, 16 k 40% more, at 1 and 2 threads
-  // alike; the window grows with the threads only where each one's share would get too small
-  // for the barriers. (The window changes the work, never the result.)
+  // A sliding window of the sorted list bounds the wasted reservations: the live candidates are
+  // always the first `window` undecided ones (the decided leave it, the next ones join at its
+  // end), so every candidate before the window is decided and a win inside it means all earlier
+  // neighbours are done. Small windows: most candidates are sunk by a cell accepted earlier,
+  // without a reservation, and a round's vertices stay in cache. On the 1 M block's T' (2.4 M
+  // candidates) fixed windows of 1 k and 2 k took the same time, 4 k 8% more, 16 k 40% more, at 1
+  // and 2 threads alike; the window grows with the threads only where each one's share would get
+  // too small for the barriers. Sliding rather than fixed, every round is full: a fixed window's
+  // last rounds ran three parallel loops for a few candidates each. (The window changes the
+  // work, never the result.)
   const std::size_t window =
       std::max(kMinWindow, kWindowPerThread * static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()));
   std::vector<index_t> live, next;
-  for (std::size_t lo = 0; lo < n; lo += window) {
-    const std::size_t hi = std::min(n, lo + window);
-    live.clear();
-    for (std::size_t i = lo; i < hi; ++i) live.push_back(static_cast<index_t>(i));
-    while (!live.empty()) {
-      // Reservations: each vertex ends up holding the smallest live candidate at it. Plain
-      // stores first (a locked min per corner was half of this pass), the later candidates
-      // first so that within a task the smallest is left; then the few that were overwritten
-      // by a larger one from another task take the vertex back by an atomic min. No reset is
-      // needed between rounds: every vertex read in a round (a corner of a live candidate that
-      // was not sunk) was written in that round's first pass.
-      oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, live.size()),
-                                [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
-                                  for (std::size_t k = r.end(); k-- > r.begin();) {
-                                    const index_t h = live[k];
-                                    if (sunk_by_owner(h)) {
-                                      state[h] = kOut;
-                                      continue;
-                                    }
-                                    for (index_t v : corners_of(sorted[h])) reservation(v).store(h, std::memory_order_relaxed);
+  // Each thread takes the same share of the live list in the three passes of a round (what it
+  // wrote in one is in its cache for the next), and a pass costs no more than a fork and a join:
+  // auto-partitioned, the passes cost 4 us each at one thread on the grid benchmark (10 k rounds).
+  const oneapi::tbb::static_partitioner same_shares;
+  for (std::size_t cursor = 0;;) {
+    while (live.size() < window && cursor < n) live.push_back(static_cast<index_t>(cursor++));
+    if (live.empty()) break;
+    // Reservations: each vertex ends up holding the smallest live candidate at it. Plain
+    // stores first (a locked min per corner was half of this pass), the later candidates
+    // first so that within a task the smallest is left; then the few that were overwritten
+    // by a larger one from another task take the vertex back by an atomic min. No reset is
+    // needed between rounds: every vertex read in a round (a corner of a live candidate that
+    // was not sunk) was written in that round's first pass.
+    oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, live.size()),
+                              [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+                                for (std::size_t k = r.end(); k-- > r.begin();) {
+                                  const index_t h = live[k];
+                                  if (sunk_by_owner(h)) {
+                                    state[h] = kOut;
+                                    continue;
                                   }
-                                });
-      oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
-        const index_t h = live[k];
-        if (state[h] != kUndecided) return;
-        for (index_t v : corners_of(sorted[h]))
-          if (reservation(v).load(std::memory_order_relaxed) > h) atomic_min(reservation(v), h);
-      });
-      oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
-        const index_t h = live[k];
-        if (state[h] != kUndecided) return;
-        for (index_t v : corners_of(sorted[h]))
-          if (reservation(v).load(std::memory_order_relaxed) != h) return;  // an earlier neighbour is undecided
-        state[h] = conflicts(h) ? kOut : kIn;
-        if (state[h] == kIn) accept(h);
-      });
-      next.clear();
-      for (index_t h : live)
-        if (state[h] == kUndecided) next.push_back(h);
-      live.swap(next);
-    }
+                                  for (index_t v : corners_of(sorted[h])) reservation(v).store(h, std::memory_order_relaxed);
+                                }
+                              }, same_shares);
+    oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
+      const index_t h = live[k];
+      if (state[h] != kUndecided) return;
+      for (index_t v : corners_of(sorted[h]))
+        if (reservation(v).load(std::memory_order_relaxed) > h) atomic_min(reservation(v), h);
+    }, same_shares);
+    oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
+      const index_t h = live[k];
+      if (state[h] != kUndecided) return;
+      for (index_t v : corners_of(sorted[h]))
+        if (reservation(v).load(std::memory_order_relaxed) != h) return;  // an earlier neighbour is undecided
+      state[h] = conflicts(h) ? kOut : kIn;
+      if (state[h] == kIn) accept(h);
+    }, same_shares);
+    next.clear();
+    for (index_t h : live)
+      if (state[h] == kUndecided) next.push_back(h);
+    live.swap(next);
   }
   std::vector<std::uint8_t> selected(n);
   for (std::size_t i = 0; i < n; ++i) selected[i] = state[i] == kIn ? 1 : 0;
