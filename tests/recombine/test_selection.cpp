@@ -10,6 +10,7 @@
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
+#include "recombine/detail/cell_shape.h"
 
 namespace hexflow {
 namespace {
@@ -216,6 +217,80 @@ TEST(RecombineCompatibility, EqualsTheRuleByRuleReferenceOnAllMeetingPairs) {
   EXPECT_GT(pairs, 100000u);
   EXPECT_GT(conflicts, pairs / 10);
   EXPECT_LT(conflicts, pairs);
+}
+
+// The selection tests accepted neighbours by their shapes (rules 2-4), rule 1 being decided by the
+// tet owners first: on every meeting pair that shares no tet, the shapes' test is the full one.
+TEST(RecombineCompatibility, ShapesTestEqualsTheFullTestWithoutSharedTets) {
+  kernels::RecombineParams p;
+  p.max_angle_deviation_deg = 80;
+  p.min_scaled_jacobian = 0.0;
+  std::mt19937 rng(4);
+  std::size_t pairs = 0, conflicts = 0;
+  for (const TetMesh& mesh : random_inputs()) {
+    auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
+    for (auto& c : cands)
+      for (auto& d : c.diagonals)
+        if (rng() % 8 == 0) d = 3;
+    std::vector<std::vector<std::size_t>> at(mesh.num_vertices());
+    for (std::size_t i = 0; i < cands.size(); ++i)
+      for (int k = 0; k < kernels::num_corners(cands[i].type); ++k) at[cands[i].corners[static_cast<std::size_t>(k)]].push_back(i);
+    for (const auto& list : at)
+      for (std::size_t x : list)
+        for (std::size_t y : list) {
+          if (rng() % 32 != 0) continue;
+          auto tets_of = [](const Candidate& c) {
+            std::vector<TetId> t(c.tets.begin(), c.tets.begin() + c.num_tets);
+            for (TetId s : c.slivers)
+              if (s != kInvalid) t.push_back(s);
+            std::sort(t.begin(), t.end());
+            return t;
+          };
+          const auto tx = tets_of(cands[x]), ty = tets_of(cands[y]);
+          std::vector<TetId> common;
+          std::set_intersection(tx.begin(), tx.end(), ty.begin(), ty.end(), std::back_inserter(common));
+          if (!common.empty()) continue;
+          const bool full = incompatible(cands[x], cands[y]);
+          ASSERT_EQ(kernels::detail::incompatible_shapes(kernels::detail::shape_of(cands[x]), kernels::detail::shape_of(cands[y])), full)
+              << x << " " << y;
+          ++pairs;
+          conflicts += full ? 1 : 0;
+        }
+  }
+  EXPECT_GT(pairs, 50000u);
+  EXPECT_GT(conflicts, pairs / 20);
+}
+
+// A vertex crowded with accepted cells (70 hexes around one corner: the row's line holds 15, the
+// rest overflow, and a candidate there meets more than the small counting table takes): a later
+// hex with three corners on a quad of one of them conflicts (rule 4), one meeting them all at
+// that corner only does not.
+TEST(RecombineSelection, CrowdedVertexOverflowsItsRow) {
+  constexpr index_t kFan = 70;
+  std::vector<Candidate> cands;
+  index_t next_vertex = 1, next_tet = 0;
+  auto fresh_hex = [&](std::array<index_t, 8> corners, double error) {
+    for (auto& v : corners)
+      if (v == kInvalid) v = next_vertex++;
+    Candidate c = hex(corners, next_tet);
+    next_tet += 5;
+    c.error = error;
+    return c;
+  };
+  for (index_t k = 0; k < kFan; ++k)
+    cands.push_back(fresh_hex({0, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid}, k));
+  const std::array<index_t, 8> seventh = cands[7].corners;
+  cands.push_back(fresh_hex({0, seventh[1], seventh[2], kInvalid, kInvalid, kInvalid, kInvalid, kInvalid}, kFan));
+  cands.push_back(fresh_hex({0, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid}, kFan + 1));
+  std::sort(cands.begin(), cands.end(), kernels::precedes);
+  const auto seq = kernels::select_sequential(next_vertex, cands);
+  std::vector<std::uint8_t> expected(kFan + 2, 1);
+  expected[kFan] = 0;
+  ASSERT_EQ(seq, expected);
+  for (int threads : {1, 2, 4}) {
+    oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    EXPECT_EQ(kernels::select_parallel(next_vertex, cands), seq) << threads << " threads";
+  }
 }
 
 TEST(RecombineSelection, ParallelEqualsSequentialAtAnyThreadCount) {
