@@ -1,6 +1,7 @@
 // Greedy selection (paper Algorithm 2): the sequential reference and the parallel version with
 // per-vertex reservations (docs Sec. 9.4, variant B), which decides exactly the same set.
 #include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/partitioner.h>
 #include <oneapi/tbb/parallel_reduce.h>
@@ -222,49 +223,80 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   // work, never the result.)
   const std::size_t window =
       std::max(kMinWindow, kWindowPerThread * static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()));
-  std::vector<index_t> live, next;
-  // Each thread takes the same share of the live list in the three passes of a round (what it
-  // wrote in one is in its cache for the next), and a pass costs no more than a fork and a join:
-  // auto-partitioned, the passes cost 4 us each at one thread on the grid benchmark (10 k rounds).
-  const oneapi::tbb::static_partitioner same_shares;
-  for (std::size_t cursor = 0;;) {
-    while (live.size() < window && cursor < n) live.push_back(static_cast<index_t>(cursor++));
-    if (live.empty()) break;
+  // The live candidates in lanes, one per thread: lane p holds the blocks of `lane_block` candidates
+  // p, p + L, p + 2 L, ... below the window's end, in order. A thread keeps its lane through every
+  // pass and round (the static partitioner's fixed affinity), so its list and its candidates'
+  // states stay in its cache; only the lanes' sizes cross between rounds. (Lanes change who does
+  // the work, never the result.)
+  const std::size_t num_lanes = std::max<std::size_t>(
+      1, std::min<std::size_t>(static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()),
+                               oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism)));
+  // Blocks of a window's half share per lane (512 candidates at 2 threads): on the grid benchmark,
+  // whose sorted order runs along the grid, 64 took 3.4x, 256 1.3x and 512 1.1x the time of 1024
+  // at 2 threads (neighbouring blocks of two lanes share many vertices there); on the 1 M block's
+  // T', whose order is spatially random, 512 took 0.88x the time of 1024. Any window of `window` consecutive
+  // candidates holds the same number of each lane's.
+  const std::size_t lane_block = std::max<std::size_t>(1, window / (2 * num_lanes));
+  std::vector<std::vector<index_t>> lanes(num_lanes);
+  const oneapi::tbb::static_partitioner same_lanes;
+  auto for_each_lane = [&](auto&& f) {
+    oneapi::tbb::parallel_for(std::size_t{0}, num_lanes, [&](std::size_t p) { f(lanes[p], p); }, same_lanes);
+  };
+  for (std::size_t begin = 0, end = 0, num_live = 0;;) {
+    // The window's new end: `window` live candidates, or the list's end.
+    begin = end;
+    end = std::min(n, end + (window - std::min(window, num_live)));
+    if (num_live == 0 && begin == end) break;
     // Reservations: each vertex ends up holding the smallest live candidate at it. Plain
     // stores first (a locked min per corner was half of this pass), the later candidates
-    // first so that within a task the smallest is left; then the few that were overwritten
-    // by a larger one from another task take the vertex back by an atomic min. No reset is
+    // first so that within a lane the smallest is left; then the few that were overwritten
+    // by a larger one from another lane take the vertex back by an atomic min. No reset is
     // needed between rounds: every vertex read in a round (a corner of a live candidate that
     // was not sunk) was written in that round's first pass.
-    oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, live.size()),
-                              [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
-                                for (std::size_t k = r.end(); k-- > r.begin();) {
-                                  const index_t h = live[k];
-                                  if (sunk_by_owner(h)) {
-                                    state[h] = kOut;
-                                    continue;
-                                  }
-                                  for (index_t v : corners_of(sorted[h])) reservation(v).store(h, std::memory_order_relaxed);
-                                }
-                              }, same_shares);
-    oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
-      const index_t h = live[k];
-      if (state[h] != kUndecided) return;
-      for (index_t v : corners_of(sorted[h]))
-        if (reservation(v).load(std::memory_order_relaxed) > h) atomic_min(reservation(v), h);
-    }, same_shares);
-    oneapi::tbb::parallel_for(std::size_t{0}, live.size(), [&](std::size_t k) {
-      const index_t h = live[k];
-      if (state[h] != kUndecided) return;
-      for (index_t v : corners_of(sorted[h]))
-        if (reservation(v).load(std::memory_order_relaxed) != h) return;  // an earlier neighbour is undecided
-      state[h] = conflicts(h) ? kOut : kIn;
-      if (state[h] == kIn) accept(h);
-    }, same_shares);
-    next.clear();
-    for (index_t h : live)
-      if (state[h] == kUndecided) next.push_back(h);
-    live.swap(next);
+    for_each_lane([&](std::vector<index_t>& live, std::size_t p) {
+      for (std::size_t blk = begin / lane_block; blk * lane_block < end; ++blk) {
+        if (blk % num_lanes != p) continue;
+        for (std::size_t h = std::max(begin, blk * lane_block); h < std::min(end, (blk + 1) * lane_block); ++h)
+          live.push_back(static_cast<index_t>(h));
+      }
+      for (std::size_t k = live.size(); k-- > 0;) {
+        const index_t h = live[k];
+        if (sunk_by_owner(h)) {
+          state[h] = kOut;
+          continue;
+        }
+        for (index_t v : corners_of(sorted[h])) reservation(v).store(h, std::memory_order_relaxed);
+      }
+    });
+    for_each_lane([&](const std::vector<index_t>& live, std::size_t) {
+      for (index_t h : live) {
+        if (state[h] != kUndecided) continue;
+        for (index_t v : corners_of(sorted[h]))
+          if (reservation(v).load(std::memory_order_relaxed) > h) atomic_min(reservation(v), h);
+      }
+    });
+    // Decisions; a lane keeps its undecided candidates, in order.
+    for_each_lane([&](std::vector<index_t>& live, std::size_t) {
+      std::size_t kept = 0;
+      for (index_t h : live) {
+        if (state[h] != kUndecided) continue;
+        bool holds_all = true;
+        for (index_t v : corners_of(sorted[h]))
+          if (reservation(v).load(std::memory_order_relaxed) != h) {
+            holds_all = false;  // an earlier neighbour is undecided
+            break;
+          }
+        if (!holds_all) {
+          live[kept++] = h;
+          continue;
+        }
+        state[h] = conflicts(h) ? kOut : kIn;
+        if (state[h] == kIn) accept(h);
+      }
+      live.resize(kept);
+    });
+    num_live = 0;
+    for (const auto& live : lanes) num_live += live.size();
   }
   std::vector<std::uint8_t> selected(n);
   for (std::size_t i = 0; i < n; ++i) selected[i] = state[i] == kIn ? 1 : 0;
