@@ -1,8 +1,14 @@
 # Benchmarks: Google Benchmark micro-benchmarks per kernel, and runners for whole-stage runs.
 
+# The machine context of a scaling number: the core-to-core round trip.
+add_library(hexflow_bench_probe STATIC probe/core_round_trip.cpp)
+target_include_directories(hexflow_bench_probe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/probe)
+target_link_libraries(hexflow_bench_probe PUBLIC TBB::tbb)
+hexflow_set_warnings(hexflow_bench_probe)
+
 # The micro-benchmarks' main: Google Benchmark's, after hexflow's huge-page re-exec.
 add_library(hexflow_bm_main STATIC micro/bm_main.cpp)
-target_link_libraries(hexflow_bm_main PUBLIC benchmark::benchmark PRIVATE hexflow_huge_pages)
+target_link_libraries(hexflow_bm_main PUBLIC benchmark::benchmark PRIVATE hexflow_huge_pages hexflow_bench_probe)
 hexflow_set_warnings(hexflow_bm_main)
 add_executable(bm_mesh_core micro/bm_mesh_core.cpp)
 target_link_libraries(bm_mesh_core PRIVATE hexflow::datasets hexflow::engine hexflow_bm_main)
@@ -40,7 +46,7 @@ hexflow_set_warnings(bm_recombine)
 # hexflow-bench: the pipeline by thread count, and the paper's Tables I and II beside ours.
 add_executable(hexflow-bench runners/hexflow_bench.cpp runners/paper_tables.cpp runners/pipeline_runs.cpp
                              runners/svg_plot.cpp runners/table2.cpp)
-target_link_libraries(hexflow-bench PRIVATE hexflow_cli hexflow::graph hexflow::datasets fmt::fmt CLI11::CLI11 TBB::tbb)
+target_link_libraries(hexflow-bench PRIVATE hexflow_cli hexflow::graph hexflow::datasets hexflow_bench_probe fmt::fmt CLI11::CLI11 TBB::tbb)
 target_compile_definitions(hexflow-bench PRIVATE
   HEXFLOW_SHARED_DATASETS="${PROJECT_SOURCE_DIR}/../shared/datasets"
   HEXFLOW_PAPER_TABLE1="${CMAKE_CURRENT_SOURCE_DIR}/paper/table1.csv"

@@ -17,6 +17,7 @@
 #include "paper_tables.h"
 #include "pipeline_runs.h"
 #include "table2.h"
+#include "core_round_trip.h"
 #include "hexflow/huge_pages.h"
 #include "hexflow/reports.h"
 #include "svg_plot.h"
@@ -37,6 +38,11 @@ int scaling(const fs::path& input, double size, std::vector<int> threads, int re
   if (threads.back() != oneapi::tbb::info::default_concurrency() && threads.size() > 1 &&
       threads.back() < oneapi::tbb::info::default_concurrency())
     threads.push_back(oneapi::tbb::info::default_concurrency());
+  auto round_trip = [] {
+    const auto t = bench::core_round_trip_ns();
+    return t ? fmt::format("{:.0f} ns", *t) : std::string("n/a");
+  };
+  const std::string trip_before = round_trip();
   // Best of `repeat` per stage and thread count: the least disturbed run of each.
   std::vector<std::array<double, 8>> best(threads.size());
   std::size_t tets = 0, cells = 0;
@@ -51,8 +57,10 @@ int scaling(const fs::path& input, double size, std::vector<int> threads, int re
       std::cerr << fmt::format("{} threads, run {}: {:.2f} s\n", threads[k], r + 1, t[7]);
     }
   }
-  std::cout << fmt::format("{}: {} input tets, {} output cells, best of {} run(s); machine: {} hardware threads\n",
-                           input.string(), tets, cells, repeat, oneapi::tbb::info::default_concurrency());
+  std::cout << fmt::format("{}: {} input tets, {} output cells, best of {} run(s); machine: {} hardware threads, "
+                           "core-to-core round trip {} before the runs, {} after\n",
+                           input.string(), tets, cells, repeat, oneapi::tbb::info::default_concurrency(), trip_before,
+                           round_trip());
   std::string head = fmt::format("{:<16}", "stage");
   for (int t : threads) head += fmt::format(" {:>9}", fmt::format("t({})", t));
   for (std::size_t k = 1; k < threads.size(); ++k) head += fmt::format(" {:>8} {:>7}", fmt::format("S({})", threads[k]), fmt::format("E({})", threads[k]));

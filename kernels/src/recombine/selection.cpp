@@ -22,7 +22,7 @@ namespace {
 
 constexpr std::uint8_t kUndecided = 0, kIn = 1, kOut = 2;
 // Candidates per selection window: at least kMinWindow, and kWindowPerThread per thread beyond.
-constexpr std::size_t kMinWindow = 2048, kWindowPerThread = 512;
+constexpr std::size_t kMinWindow = 1024, kWindowPerThread = 512;
 
 // A vertex's cache line: the live candidate holding its reservation in this round, then the
 // first accepted cells at it (their shape slots), kInvalid-terminated. The reservation beside
@@ -216,8 +216,9 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   // end), so every candidate before the window is decided and a win inside it means all earlier
   // neighbours are done. Small windows: most candidates are sunk by a cell accepted earlier,
   // without a reservation, and a round's vertices stay in cache. On the 1 M block's T' (2.4 M
-  // candidates) fixed windows of 1 k and 2 k took the same time, 4 k 8% more, 16 k 40% more, at 1
-  // and 2 threads alike; the window grows with the threads only where each one's share would get
+  // candidates) and the grid benchmark, windows of 1 k were the fastest at 1 and 2 threads (but
+  // for the grid at 2 threads in a phase of the VM with slow core-to-core traffic), 2 k 5-10%
+  // slower, 8 k 30-60%; the window grows with the threads only where each one's share would get
   // too small for the barriers. Sliding rather than fixed, every round is full: a fixed window's
   // last rounds ran three parallel loops for a few candidates each. (The window changes the
   // work, never the result.)
@@ -231,11 +232,12 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   const std::size_t num_lanes = std::max<std::size_t>(
       1, std::min<std::size_t>(static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()),
                                oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism)));
-  // Blocks of a window's half share per lane (512 candidates at 2 threads): on the grid benchmark,
-  // whose sorted order runs along the grid, 64 took 3.4x, 256 1.3x and 512 1.1x the time of 1024
-  // at 2 threads (neighbouring blocks of two lanes share many vertices there); on the 1 M block's
-  // T', whose order is spatially random, 512 took 0.88x the time of 1024. Any window of `window` consecutive
-  // candidates holds the same number of each lane's.
+  // Blocks of a window's half share per lane (256 candidates at 2 threads). Fine blocks put the
+  // neighbouring candidates of a grid (whose sorted order runs along it) in different lanes,
+  // which then share many vertices: at a 2 k window the grid benchmark took 3.4x the time of
+  // 1024-blocks with 64-blocks, 1.1x with 512; on the 1 M block's T' (a spatially random order)
+  // 512 took 0.88x of 1024. At the 1 k window, 256 and 512 were within 5% on both. Any window of
+  // `window` consecutive candidates holds the same number of each lane's.
   const std::size_t lane_block = std::max<std::size_t>(1, window / (2 * num_lanes));
   std::vector<std::vector<index_t>> lanes(num_lanes);
   const oneapi::tbb::static_partitioner same_lanes;
