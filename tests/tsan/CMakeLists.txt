@@ -14,5 +14,6 @@ hexflow_add_test(test_tsan_kernels
   ../recombine/test_matching.cpp
   ../recombine/test_selection.cpp
 )
-target_include_directories(test_tsan_kernels PRIVATE ../pointset ../recombine)
+# (kernels/src: the selection's test reads its private cell-shape header.)
+target_include_directories(test_tsan_kernels PRIVATE ../pointset ../recombine ${PROJECT_SOURCE_DIR}/kernels/src)
 target_link_libraries(test_tsan_kernels PRIVATE hexflow::kernels hexflow::datasets)
