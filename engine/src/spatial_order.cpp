@@ -1,6 +1,7 @@
 #include "hexflow/engine/spatial_order.h"
 
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_reduce.h>
 #include <oneapi/tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -39,7 +40,49 @@ std::uint64_t MortonCoder::operator()(const Vec3& x) const {
   return spread_bits(cell(0)) | spread_bits(cell(1)) << 1 | spread_bits(cell(2)) << 2;
 }
 
+namespace {
+
+// Whether the keys never decrease: then (key, index) order is the identity, with no sort.
+bool non_decreasing(std::span<const std::uint64_t> key) {
+  if (key.size() < 2) return true;
+  return oneapi::tbb::parallel_reduce(
+      Range(1, key.size(), kGrainCheap), true,
+      [&](const Range& r, bool ok) {
+        for (std::size_t i = r.begin(); ok && i != r.end(); ++i) ok = key[i - 1] <= key[i];
+        return ok;
+      },
+      [](bool a, bool b) { return a && b; });
+}
+
+std::vector<std::uint64_t> vertex_keys(const TetMesh& mesh, const MortonCoder& code) {
+  std::vector<std::uint64_t> key(mesh.points.size());
+  oneapi::tbb::parallel_for(Range(0, key.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) key[i] = code(mesh.points[i]);
+  });
+  return key;
+}
+
+std::vector<std::uint64_t> tet_keys(const TetMesh& mesh, const MortonCoder& code) {
+  std::vector<std::uint64_t> key(mesh.tets.size());
+  oneapi::tbb::parallel_for(Range(0, key.size(), kGrainCheap), [&](const Range& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const Tet& q = mesh.tets[t];
+      key[t] = code((mesh.points[q[0]] + mesh.points[q[1]] + mesh.points[q[2]] + mesh.points[q[3]]) * 0.25);
+    }
+  });
+  return key;
+}
+
+}  // namespace
+
 std::vector<index_t> order_by_key(std::span<const std::uint64_t> key) {
+  if (non_decreasing(key)) {
+    std::vector<index_t> order(key.size());
+    oneapi::tbb::parallel_for(Range(0, key.size(), kGrainCheap), [&](const Range& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) order[i] = static_cast<index_t>(i);
+    });
+    return order;
+  }
   std::vector<std::pair<std::uint64_t, index_t>> pairs(key.size());
   oneapi::tbb::parallel_for(Range(0, key.size(), kGrainCheap), [&](const Range& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) pairs[i] = {key[i], static_cast<index_t>(i)};
@@ -62,23 +105,19 @@ std::vector<index_t> inverse_permutation(std::span<const index_t> order) {
   return rank;
 }
 
+bool is_morton_ordered(const TetMesh& mesh) {
+  const MortonCoder code(bounding_box(mesh.points));
+  return non_decreasing(vertex_keys(mesh, code)) && non_decreasing(tet_keys(mesh, code));
+}
+
 MortonRenumbering renumber_along_morton(const TetMesh& mesh) {
   MortonRenumbering m;
   const std::size_t nv = mesh.points.size(), nt = mesh.tets.size();
   const MortonCoder code(bounding_box(mesh.points));
-  std::vector<std::uint64_t> key(nv);
-  oneapi::tbb::parallel_for(Range(0, nv, kGrainCheap), [&](const Range& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) key[i] = code(mesh.points[i]);
-  });
+  std::vector<std::uint64_t> key = vertex_keys(mesh, code);
   m.old_vertex = order_by_key(key);
   m.new_vertex = inverse_permutation(m.old_vertex);
-  key.resize(nt);
-  oneapi::tbb::parallel_for(Range(0, nt, kGrainCheap), [&](const Range& r) {
-    for (std::size_t t = r.begin(); t != r.end(); ++t) {
-      const Tet& q = mesh.tets[t];
-      key[t] = code((mesh.points[q[0]] + mesh.points[q[1]] + mesh.points[q[2]] + mesh.points[q[3]]) * 0.25);
-    }
-  });
+  key = tet_keys(mesh, code);
   m.old_tet = order_by_key(key);
   m.new_tet = inverse_permutation(m.old_tet);
   std::vector<std::uint64_t>().swap(key);

@@ -6,10 +6,12 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include "grid_generator.h"
 #include "hexflow/datasets/model_tets.h"
 #include "hexflow/datasets/structured_grid.h"
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/check/mesh_check.h"
 #include "hexflow/kernels/recombine/recombine.h"
@@ -187,6 +189,34 @@ TEST(RecombineMatching, NoPrimitiveComesOutTwice) {
       EXPECT_GT(per_type[static_cast<std::size_t>(t)], 10u) << mesh.tets.size() << " tets";
     EXPECT_TRUE(std::is_sorted(cands.begin(), cands.end(), kernels::precedes));
   }
+}
+
+// A Morton-numbered mesh is matched as it is, any other on a Morton-numbered copy: both paths
+// give the same candidates, up to the numbering.
+TEST(RecombineMatching, MortonNumberedMeshNeedsNoCopy) {
+  datasets::ModelTetsParams p;
+  p.target_tets = 8000;
+  const TetMesh mesh = datasets::make_model_tets("cylinder", p).mesh;
+  ASSERT_FALSE(is_morton_ordered(mesh));
+  const MortonRenumbering r = renumber_along_morton(mesh);
+  ASSERT_TRUE(is_morton_ordered(r.mesh));
+  const auto via_copy = kernels::match_candidates(mesh, build_tet_adjacency(mesh), kernels::RecombineParams{});
+  const auto direct = kernels::match_candidates(r.mesh, build_tet_adjacency(r.mesh), kernels::RecombineParams{});
+  ASSERT_EQ(direct.size(), via_copy.size());
+  ASSERT_GT(direct.size(), 1000u);
+  // The copy's candidates in the renumbered mesh's numbering.
+  std::set<std::tuple<CellType, std::array<index_t, 8>, std::vector<TetId>, double>> a, b;
+  for (const Candidate& c : via_copy) {
+    std::array<index_t, 8> corners = c.corners;
+    for (int k = 0; k < kernels::num_corners(c.type); ++k) corners[static_cast<std::size_t>(k)] = r.new_vertex[corners[static_cast<std::size_t>(k)]];
+    std::vector<TetId> tets;
+    for (int i = 0; i < c.num_tets; ++i) tets.push_back(r.new_tet[c.tets[static_cast<std::size_t>(i)]]);
+    std::sort(tets.begin(), tets.end());
+    a.insert({c.type, corners, tets, c.error});
+  }
+  for (const Candidate& c : direct)
+    b.insert({c.type, c.corners, std::vector<TetId>(c.tets.begin(), c.tets.begin() + c.num_tets), c.error});
+  EXPECT_EQ(a, b);
 }
 
 TEST(RecombineGrid, PrismsAndPyramidsWithoutHexes) {

@@ -20,6 +20,7 @@
 #include "hexflow/engine/progress.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
 
@@ -513,12 +514,16 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
   const double max_dev = params.max_angle_deviation_deg * std::numbers::pi / 180.0;
   const double cos_bound = std::sin(max_dev) + 1e-9;
   // The matching runs on a Morton-numbered copy (1 M tets of TetGen's numbering: 15% faster);
-  // its candidates are put back into the caller's numbering before anything compares them.
-  detail::MortonCopy copy = detail::morton_copy(mesh, adj);
-  Matcher m{copy.mesh, copy.adj, params, max_dev, cos_bound, cos_bound * cos_bound};
-  m.masks.resize(copy.mesh.tets.size());
-  oneapi::tbb::parallel_for(std::size_t{0}, copy.mesh.tets.size(), [&](std::size_t t) { m.masks[t] = m.tet_corner_mask(copy.mesh.tets[t]); });
+  // its candidates are put back into the caller's numbering before anything compares them. A
+  // mesh numbered so already (the pipeline's T') is read as it is: the copy would equal it.
+  const bool ordered = is_morton_ordered(mesh);
+  detail::MortonCopy copy = ordered ? detail::MortonCopy{} : detail::morton_copy(mesh, adj);
+  const TetMesh& mm = ordered ? mesh : copy.mesh;
+  Matcher m{mm, ordered ? adj : copy.adj, params, max_dev, cos_bound, cos_bound * cos_bound};
+  m.masks.resize(mm.tets.size());
+  oneapi::tbb::parallel_for(std::size_t{0}, mm.tets.size(), [&](std::size_t t) { m.masks[t] = m.tet_corner_mask(mm.tets[t]); });
   auto to_input = [&](Candidate& c) {
+    if (ordered) return;
     for (int k = 0; k < num_corners(c.type); ++k) c.corners[static_cast<std::size_t>(k)] = copy.input_vertex[c.corners[static_cast<std::size_t>(k)]];
     for (int i = 0; i < c.num_tets; ++i) c.tets[static_cast<std::size_t>(i)] = copy.input_tet[c.tets[static_cast<std::size_t>(i)]];
     std::sort(c.tets.begin(), c.tets.begin() + c.num_tets);

@@ -41,4 +41,8 @@ struct MortonRenumbering {
 };
 MortonRenumbering renumber_along_morton(const TetMesh& mesh);
 
+/// Whether renumber_along_morton would keep every number (a mesh it made, for one): a kernel that
+/// wants a Morton-numbered mesh can then read this one instead of a copy.
+bool is_morton_ordered(const TetMesh& mesh);
+
 }  // namespace hexflow
