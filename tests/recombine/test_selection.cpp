@@ -188,14 +188,14 @@ bool incompatible_reference(const Candidate& a, const Candidate& b) {
   return false;
 }
 
-// Every pair of overlapping candidates of meshes full of conflicts (and with random extra face
-// diagonals: sliver-carrying faces), all cell types mixed.
-TEST(RecombineCompatibility, EqualsTheRuleByRuleReferenceOnAllMeetingPairs) {
+// A sample (1 in 32) of the pairs of overlapping candidates of meshes full of conflicts, with
+// random extra face diagonals (sliver-carrying faces), all cell types mixed: f(a, b) for each.
+template <class F>
+void for_sampled_meeting_pairs(std::uint32_t seed, F&& f) {
   kernels::RecombineParams p;
   p.max_angle_deviation_deg = 80;
   p.min_scaled_jacobian = 0.0;
-  std::mt19937 rng(3);
-  std::size_t pairs = 0, conflicts = 0;
+  std::mt19937 rng(seed);
   for (const TetMesh& mesh : random_inputs()) {
     auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
     for (auto& c : cands)
@@ -206,14 +206,19 @@ TEST(RecombineCompatibility, EqualsTheRuleByRuleReferenceOnAllMeetingPairs) {
       for (int k = 0; k < kernels::num_corners(cands[i].type); ++k) at[cands[i].corners[static_cast<std::size_t>(k)]].push_back(i);
     for (const auto& list : at)
       for (std::size_t x : list)
-        for (std::size_t y : list) {
-          if (rng() % 32 != 0) continue;  // a sample: there are 24 M pairs
-          const bool ref = incompatible_reference(cands[x], cands[y]);
-          ASSERT_EQ(incompatible(cands[x], cands[y]), ref) << x << " " << y;
-          ++pairs;
-          conflicts += ref ? 1 : 0;
-        }
+        for (std::size_t y : list)
+          if (rng() % 32 == 0) f(cands[x], cands[y]);  // there are 24 M pairs
   }
+}
+
+TEST(RecombineCompatibility, EqualsTheRuleByRuleReferenceOnAllMeetingPairs) {
+  std::size_t pairs = 0, conflicts = 0;
+  for_sampled_meeting_pairs(3, [&](const Candidate& a, const Candidate& b) {
+    const bool ref = incompatible_reference(a, b);
+    ASSERT_EQ(incompatible(a, b), ref) << pairs;
+    ++pairs;
+    conflicts += ref ? 1 : 0;
+  });
   EXPECT_GT(pairs, 100000u);
   EXPECT_GT(conflicts, pairs / 10);
   EXPECT_LT(conflicts, pairs);
@@ -222,41 +227,24 @@ TEST(RecombineCompatibility, EqualsTheRuleByRuleReferenceOnAllMeetingPairs) {
 // The selection tests accepted neighbours by their shapes (rules 2-4), rule 1 being decided by the
 // tet owners first: on every meeting pair that shares no tet, the shapes' test is the full one.
 TEST(RecombineCompatibility, ShapesTestEqualsTheFullTestWithoutSharedTets) {
-  kernels::RecombineParams p;
-  p.max_angle_deviation_deg = 80;
-  p.min_scaled_jacobian = 0.0;
-  std::mt19937 rng(4);
+  auto tets_of = [](const Candidate& c) {
+    std::vector<TetId> t(c.tets.begin(), c.tets.begin() + c.num_tets);
+    for (TetId s : c.slivers)
+      if (s != kInvalid) t.push_back(s);
+    std::sort(t.begin(), t.end());
+    return t;
+  };
   std::size_t pairs = 0, conflicts = 0;
-  for (const TetMesh& mesh : random_inputs()) {
-    auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
-    for (auto& c : cands)
-      for (auto& d : c.diagonals)
-        if (rng() % 8 == 0) d = 3;
-    std::vector<std::vector<std::size_t>> at(mesh.num_vertices());
-    for (std::size_t i = 0; i < cands.size(); ++i)
-      for (int k = 0; k < kernels::num_corners(cands[i].type); ++k) at[cands[i].corners[static_cast<std::size_t>(k)]].push_back(i);
-    for (const auto& list : at)
-      for (std::size_t x : list)
-        for (std::size_t y : list) {
-          if (rng() % 32 != 0) continue;
-          auto tets_of = [](const Candidate& c) {
-            std::vector<TetId> t(c.tets.begin(), c.tets.begin() + c.num_tets);
-            for (TetId s : c.slivers)
-              if (s != kInvalid) t.push_back(s);
-            std::sort(t.begin(), t.end());
-            return t;
-          };
-          const auto tx = tets_of(cands[x]), ty = tets_of(cands[y]);
-          std::vector<TetId> common;
-          std::set_intersection(tx.begin(), tx.end(), ty.begin(), ty.end(), std::back_inserter(common));
-          if (!common.empty()) continue;
-          const bool full = incompatible(cands[x], cands[y]);
-          ASSERT_EQ(kernels::detail::incompatible_shapes(kernels::detail::shape_of(cands[x]), kernels::detail::shape_of(cands[y])), full)
-              << x << " " << y;
-          ++pairs;
-          conflicts += full ? 1 : 0;
-        }
-  }
+  for_sampled_meeting_pairs(4, [&](const Candidate& a, const Candidate& b) {
+    const auto ta = tets_of(a), tb = tets_of(b);
+    std::vector<TetId> common;
+    std::set_intersection(ta.begin(), ta.end(), tb.begin(), tb.end(), std::back_inserter(common));
+    if (!common.empty()) return;
+    const bool full = incompatible(a, b);
+    ASSERT_EQ(kernels::detail::incompatible_shapes(kernels::detail::shape_of(a), kernels::detail::shape_of(b)), full) << pairs;
+    ++pairs;
+    conflicts += full ? 1 : 0;
+  });
   EXPECT_GT(pairs, 50000u);
   EXPECT_GT(conflicts, pairs / 20);
 }
