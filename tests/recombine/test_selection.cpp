@@ -132,6 +132,25 @@ TEST(RecombineSelection, HandMadeCandidatesWithAndWithoutTetIds) {
   }
 }
 
+// Candidates without tet ids bound nothing: 40 disjoint ones are all accepted (the parallel
+// selection sizes its store of accepted cells by the tet ids given).
+TEST(RecombineSelection, ManyCandidatesWithoutTetIds) {
+  std::vector<Candidate> cands;
+  for (index_t k = 0; k < 40; ++k) {
+    Candidate c = hex({8 * k, 8 * k + 1, 8 * k + 2, 8 * k + 3, 8 * k + 4, 8 * k + 5, 8 * k + 6, 8 * k + 7}, 0);
+    c.tets.fill(kInvalid);
+    c.error = k;
+    cands.push_back(c);
+  }
+  cands[0].tets[0] = 7;  // one id: the owner array exists, the bound does not
+  const std::vector<std::uint8_t> all(cands.size(), 1);
+  EXPECT_EQ(kernels::select_sequential(320, cands), all);
+  for (int threads : {1, 2, 4}) {
+    oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    EXPECT_EQ(kernels::select_parallel(320, cands), all) << threads << " threads";
+  }
+}
+
 // Meshes with many overlapping candidates: perturbed grids with loose angle limits.
 std::vector<TetMesh> random_inputs() {
   std::vector<TetMesh> out;

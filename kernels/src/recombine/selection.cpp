@@ -71,7 +71,8 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   const std::size_t n = sorted.size();
   HEXFLOW_ASSERT(n < kInvalid);
   // Tets named by the candidates (core tets and face slivers): the owner arrays' size; and the
-  // fewest core tets of a candidate, which bounds the number of accepted cells (they share none).
+  // fewest core tet ids of a candidate, which bounds the number of accepted cells (they share
+  // none) when it is 2 or more.
   struct TetRange {
     std::size_t num_tets = 0, min_core = 8;
   };
@@ -81,7 +82,9 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           for (TetId t : sorted[i].tets) m.num_tets = t == kInvalid ? m.num_tets : std::max<std::size_t>(m.num_tets, std::size_t{t} + 1);
           for (TetId t : sorted[i].slivers) m.num_tets = t == kInvalid ? m.num_tets : std::max<std::size_t>(m.num_tets, std::size_t{t} + 1);
-          m.min_core = std::min<std::size_t>(m.min_core, sorted[i].num_tets);
+          std::size_t core = 0;  // tet ids given (a candidate without them is legal input)
+          for (int k = 0; k < sorted[i].num_tets; ++k) core += sorted[i].tets[static_cast<std::size_t>(k)] != kInvalid ? 1 : 0;
+          m.min_core = std::min(m.min_core, core);
         }
         return m;
       },
