@@ -132,8 +132,8 @@ TEST(RecombineSelection, HandMadeCandidatesWithAndWithoutTetIds) {
   }
 }
 
-// Candidates without tet ids bound nothing: 40 disjoint ones are all accepted (the parallel
-// selection sizes its store of accepted cells by the tet ids given).
+// Candidates without tet ids: 40 disjoint ones are all accepted (the parallel selection sizes
+// its store of accepted cells by the tet ids given, and these give none).
 TEST(RecombineSelection, ManyCandidatesWithoutTetIds) {
   std::vector<Candidate> cands;
   for (index_t k = 0; k < 40; ++k) {
@@ -143,11 +143,27 @@ TEST(RecombineSelection, ManyCandidatesWithoutTetIds) {
     cands.push_back(c);
   }
   cands[0].tets[0] = 7;  // one id: the owner array exists, the bound does not
+  // Without ids rule 1 cannot apply (kInvalid is no tet): a face neighbour of a cell, both
+  // without ids, is compatible with it (rules 2-4), in both selections (review finding: the
+  // sequential one used to see a shared "tet kInvalid" there).
+  Candidate face = hex({0, 320, 321, 1, 4, 322, 323, 5}, 0);  // shares face 0-1-5-4 with the first
+  face.tets.fill(kInvalid);
+  face.error = 40;
+  EXPECT_FALSE(incompatible(cands[0], face));
+  cands.push_back(face);
+  // Repeated ids count once in the parallel selection's bound on accepted cells.
+  for (index_t k = 0; k < 3; ++k) {
+    Candidate c = hex({400 + 8 * k, 401 + 8 * k, 402 + 8 * k, 403 + 8 * k, 404 + 8 * k, 405 + 8 * k, 406 + 8 * k, 407 + 8 * k}, 0);
+    c.tets = {1000 + k, 1000 + k, kInvalid, kInvalid, kInvalid, kInvalid, kInvalid};
+    c.num_tets = 2;
+    c.error = 50 + k;
+    cands.push_back(c);
+  }
   const std::vector<std::uint8_t> all(cands.size(), 1);
-  EXPECT_EQ(kernels::select_sequential(320, cands), all);
+  EXPECT_EQ(kernels::select_sequential(432, cands), all);
   for (int threads : {1, 2, 4}) {
     oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    EXPECT_EQ(kernels::select_parallel(320, cands), all) << threads << " threads";
+    EXPECT_EQ(kernels::select_parallel(432, cands), all) << threads << " threads";
   }
 }
 

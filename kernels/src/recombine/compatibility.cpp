@@ -49,8 +49,9 @@ const CornerTables& tables(CellType type) {
   return all[static_cast<std::size_t>(type)];
 }
 
+// kInvalid is no tet: a candidate may be given without its tet ids (then rule 1 cannot see it).
 bool has_tet(const Candidate& c, TetId t) {
-  return std::binary_search(c.tets.begin(), c.tets.begin() + c.num_tets, t);
+  return t != kInvalid && std::binary_search(c.tets.begin(), c.tets.begin() + c.num_tets, t);
 }
 
 // Rule 1. Face slivers are optional members: the same flat tet between two cubes is found by

@@ -83,7 +83,8 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
           for (TetId t : sorted[i].tets) m.num_tets = t == kInvalid ? m.num_tets : std::max<std::size_t>(m.num_tets, std::size_t{t} + 1);
           for (TetId t : sorted[i].slivers) m.num_tets = t == kInvalid ? m.num_tets : std::max<std::size_t>(m.num_tets, std::size_t{t} + 1);
           std::size_t core = 0;  // tet ids given (a candidate without them is legal input)
-          for (int k = 0; k < sorted[i].num_tets; ++k) core += sorted[i].tets[static_cast<std::size_t>(k)] != kInvalid ? 1 : 0;
+          const auto& ts = sorted[i].tets;  // sorted: a repeated id is next to its copy
+          for (std::size_t k = 0; k < sorted[i].num_tets; ++k) core += ts[k] != kInvalid && (k == 0 || ts[k] != ts[k - 1]) ? 1 : 0;
           m.min_core = std::min(m.min_core, core);
         }
         return m;
@@ -124,7 +125,8 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   // An accepted candidate g that is incompatible with h sinks h at once, whatever h's other
   // neighbours do: incompatible() needs two shared corners (its first test), so g shares a vertex
   // with h and was accepted while h was undecided, which means g precedes h (h was live, so it
-  // held that vertex's reservation against anything later), and Algorithm 2 rejects h for it.
+  // held that vertex's reservation against anything later; or h was not in the window yet, which
+  // is a prefix of the undecided), and Algorithm 2 rejects h for it.
   // Most candidates die this way (they share a tet with an accepted cell) without waiting for a
   // reservation.
   auto sunk_by_owner = [&](index_t h) {
@@ -185,6 +187,7 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
     std::array<std::uint8_t, kSlots / 2> used;  // the slots taken, in order
     std::size_t num_used = 0;
     for_each_at([&](index_t g) {
+      static_assert(sizeof(index_t) == 4);  // the hash below keeps 7 of 32 bits
       std::size_t i = (g * 2654435761u) >> 25;  // Fibonacci hash to 7 bits
       while (key[i] != kInvalid && key[i] != g) i = (i + 1) & (kSlots - 1);
       if (key[i] == kInvalid) {
@@ -225,22 +228,22 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   // too small for the barriers. Sliding rather than fixed, every round is full: a fixed window's
   // last rounds ran three parallel loops for a few candidates each. (The window changes the
   // work, never the result.)
-  const std::size_t window =
-      std::max(kMinWindow, kWindowPerThread * static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()));
-  // The live candidates in lanes, one per thread: lane p holds the blocks of `lane_block` candidates
-  // p, p + L, p + 2 L, ... below the window's end, in order. A thread keeps its lane through every
-  // pass and round (the static partitioner's fixed affinity), so its list and its candidates'
-  // states stay in its cache; only the lanes' sizes cross between rounds. (Lanes change who does
-  // the work, never the result.)
+  // The live candidates in lanes, one per thread that may take part (the arena's and the global
+  // limit's): lane p holds the blocks of `lane_block` candidates p, p + L, p + 2 L, ... below the
+  // window's end, in order. The static partitioner's affinity hints keep a lane on the same
+  // thread through the passes and rounds (best effort: it may move), so its list and its
+  // candidates' states stay in that thread's cache; only the lanes' sizes cross between rounds.
+  // (Lanes change who does the work, never the result.)
   const std::size_t num_lanes = std::max<std::size_t>(
       1, std::min<std::size_t>(static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()),
                                oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism)));
+  const std::size_t window = std::max(kMinWindow, kWindowPerThread * num_lanes);
   // Blocks of a window's half share per lane (256 candidates at 2 threads). Fine blocks put the
   // neighbouring candidates of a grid (whose sorted order runs along it) in different lanes,
   // which then share many vertices: at a 2 k window the grid benchmark took 3.4x the time of
   // 1024-blocks with 64-blocks, 1.1x with 512; on the 1 M block's T' (a spatially random order)
-  // 512 took 0.88x of 1024. At the 1 k window, 256 and 512 were within 5% on both. Any window of
-  // `window` consecutive candidates holds the same number of each lane's.
+  // 512 took 0.88x of 1024. At the 1 k window, 256 and 512 were within 5% on both. A window of
+  // consecutive candidates holds about as many of each lane's (exactly when 2 L blocks fill it).
   const std::size_t lane_block = std::max<std::size_t>(1, window / (2 * num_lanes));
   std::vector<std::vector<index_t>> lanes(num_lanes);
   const oneapi::tbb::static_partitioner same_lanes;

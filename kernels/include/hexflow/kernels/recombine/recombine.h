@@ -70,7 +70,8 @@ CandidateList match_candidates(const TetMesh& mesh, const TetAdjacency& adj, con
 /// C(H1, H2) of paper Sec. 3.2.4, all four rules (docs Sec. 9.2). Face slivers are optional
 /// members: two candidates sharing only a face sliver stay compatible. A shared tet is only
 /// looked for where four corners are shared (a tet listed by a matched candidate has its four
-/// vertices among the corners: the selections' precondition).
+/// vertices among the corners: the selections' precondition). A kInvalid tet id is no tet: two
+/// candidates given without tet ids are compared by rules 2-4 only.
 bool incompatible(const Candidate& a, const Candidate& b);
 
 /// Algorithm 2, one candidate after the other (the reference). `sorted` must be ordered by
