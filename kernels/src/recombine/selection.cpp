@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <memory>
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
