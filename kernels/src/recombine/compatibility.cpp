@@ -90,14 +90,24 @@ struct SharedCorners {
 template <class A, class B>
 SharedCorners shared_corners(const A& a, const B& b) {
   const int na = std::min(num_corners(a.type), 8), nb = std::min(num_corners(b.type), 8);  // (min: for the compiler)
+  // All 64 comparisons without branches (the compiler vectorises them), then a walk over the
+  // few matches; the padding past a cell's size is masked off (it may hold anything).
+  std::array<std::uint32_t, 8> eq;  // eq[i]: bit j when a's corner i is b's corner j
+  for (std::size_t i = 0; i < 8; ++i) {
+    std::uint32_t m = 0;
+    for (std::size_t j = 0; j < 8; ++j) m |= static_cast<std::uint32_t>(a.corners[i] == b.corners[j]) << j;
+    eq[i] = m;
+  }
+  const std::uint32_t b_mask = (1u << nb) - 1;
   SharedCorners s;
-  for (int i = 0; i < na; ++i)
-    for (int j = 0; j < nb; ++j)
-      if (a.corners[static_cast<std::size_t>(i)] == b.corners[static_cast<std::size_t>(j)]) {
-        s.ab[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(j);
-        s.ba[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(i);
-        s.sa |= 1u << i;
-      }
+  for (int i = 0; i < na; ++i) {
+    const std::uint32_t m = eq[static_cast<std::size_t>(i)] & b_mask;
+    if (m == 0) continue;
+    const int j = std::countr_zero(m);  // corner ids within a cell are distinct: one match at most
+    s.ab[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(j);
+    s.ba[static_cast<std::size_t>(j)] = static_cast<std::int8_t>(i);
+    s.sa |= 1u << i;
+  }
   s.count = popcount32(s.sa);
   return s;
 }

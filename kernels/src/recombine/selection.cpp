@@ -11,6 +11,7 @@
 #include <atomic>
 
 #include "hexflow/engine/errors.h"
+#include "hexflow/engine/lockstep.h"
 #include "hexflow/engine/parallel.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "detail/cell_shape.h"
@@ -229,9 +230,9 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   // work, never the result.)
   // The live candidates in lanes, one per thread that may take part (the arena's and the global
   // limit's): lane p holds the blocks of `lane_block` candidates p, p + L, p + 2 L, ... below the
-  // window's end, in order. The static partitioner's affinity hints keep a lane on the same
-  // thread through the passes and rounds (best effort: it may move), so its list and its
-  // candidates' states stay in that thread's cache; only the lanes' sizes cross between rounds.
+  // window's end, in order. A lane is its run_lockstep task's home, on the same thread through
+  // the passes and rounds where the threads keep up (best effort: it may move), so its list and
+  // its candidates' states stay in that thread's cache; only the lanes' sizes cross between rounds.
   // (Lanes change who does the work, never the result.)
   const std::size_t num_lanes = std::max<std::size_t>(
       1, std::min<std::size_t>(static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()),
@@ -245,66 +246,73 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   // consecutive candidates holds about as many of each lane's (exactly when 2 L blocks fill it).
   const std::size_t lane_block = std::max<std::size_t>(1, window / (2 * num_lanes));
   std::vector<std::vector<index_t>> lanes(num_lanes);
-  const oneapi::tbb::static_partitioner same_lanes;
-  auto for_each_lane = [&](auto&& f) {
-    oneapi::tbb::parallel_for(std::size_t{0}, num_lanes, [&](std::size_t p) { f(lanes[p], p); }, same_lanes);
+  // The window of the round now running: [begin, end) joins it; written only between phases.
+  std::size_t begin = 0, end = std::min(n, window);
+  // Each round is three phases in lockstep (a fork-join per pass was most of a round's time at
+  // two threads: ~10 k rounds of ~20 us on the grid benchmark).
+  auto step = [&](std::uint64_t phase, std::size_t p) {
+    std::vector<index_t>& live = lanes[p];
+    switch (phase % 3) {
+      case 0:
+        // Reservations: each vertex ends up holding the smallest live candidate at it. Plain
+        // stores first (a locked min per corner was half of this pass), the later candidates
+        // first so that within a lane the smallest is left; then (next phase) the few that
+        // were overwritten by a larger one from another lane take the vertex back by an atomic
+        // min. No reset is needed between rounds: every vertex read in a round (a corner of a
+        // live candidate that was not sunk) was written in that round's first pass.
+        for (std::size_t blk = begin / lane_block; blk * lane_block < end; ++blk) {
+          if (blk % num_lanes != p) continue;
+          for (std::size_t h = std::max(begin, blk * lane_block); h < std::min(end, (blk + 1) * lane_block); ++h)
+            live.push_back(static_cast<index_t>(h));
+        }
+        for (std::size_t k = live.size(); k-- > 0;) {
+          const index_t h = live[k];
+          if (sunk_by_owner(h)) {
+            state[h] = kOut;
+            continue;
+          }
+          for (index_t v : corners_of(sorted[h])) reservation(v).store(h, std::memory_order_relaxed);
+        }
+        break;
+      case 1:
+        for (index_t h : live) {
+          if (state[h] != kUndecided) continue;
+          for (index_t v : corners_of(sorted[h]))
+            if (reservation(v).load(std::memory_order_relaxed) > h) atomic_min(reservation(v), h);
+        }
+        break;
+      default: {
+        // Decisions; a lane keeps its undecided candidates, in order.
+        std::size_t kept = 0;
+        for (index_t h : live) {
+          if (state[h] != kUndecided) continue;
+          bool holds_all = true;
+          for (index_t v : corners_of(sorted[h]))
+            if (reservation(v).load(std::memory_order_relaxed) != h) {
+              holds_all = false;  // an earlier neighbour is undecided
+              break;
+            }
+          if (!holds_all) {
+            live[kept++] = h;
+            continue;
+          }
+          state[h] = conflicts(h) ? kOut : kIn;
+          if (state[h] == kIn) accept(h);
+        }
+        live.resize(kept);
+      }
+    }
   };
-  for (std::size_t begin = 0, end = 0, num_live = 0;;) {
+  auto next_round = [&](std::uint64_t phase) {
+    if (phase % 3 != 2) return true;
+    std::size_t num_live = 0;
+    for (const auto& live : lanes) num_live += live.size();
     // The window's new end: `window` live candidates, or the list's end.
     begin = end;
     end = std::min(n, end + (window - std::min(window, num_live)));
-    if (num_live == 0 && begin == end) break;
-    // Reservations: each vertex ends up holding the smallest live candidate at it. Plain
-    // stores first (a locked min per corner was half of this pass), the later candidates
-    // first so that within a lane the smallest is left; then the few that were overwritten
-    // by a larger one from another lane take the vertex back by an atomic min. No reset is
-    // needed between rounds: every vertex read in a round (a corner of a live candidate that
-    // was not sunk) was written in that round's first pass.
-    for_each_lane([&](std::vector<index_t>& live, std::size_t p) {
-      for (std::size_t blk = begin / lane_block; blk * lane_block < end; ++blk) {
-        if (blk % num_lanes != p) continue;
-        for (std::size_t h = std::max(begin, blk * lane_block); h < std::min(end, (blk + 1) * lane_block); ++h)
-          live.push_back(static_cast<index_t>(h));
-      }
-      for (std::size_t k = live.size(); k-- > 0;) {
-        const index_t h = live[k];
-        if (sunk_by_owner(h)) {
-          state[h] = kOut;
-          continue;
-        }
-        for (index_t v : corners_of(sorted[h])) reservation(v).store(h, std::memory_order_relaxed);
-      }
-    });
-    for_each_lane([&](const std::vector<index_t>& live, std::size_t) {
-      for (index_t h : live) {
-        if (state[h] != kUndecided) continue;
-        for (index_t v : corners_of(sorted[h]))
-          if (reservation(v).load(std::memory_order_relaxed) > h) atomic_min(reservation(v), h);
-      }
-    });
-    // Decisions; a lane keeps its undecided candidates, in order.
-    for_each_lane([&](std::vector<index_t>& live, std::size_t) {
-      std::size_t kept = 0;
-      for (index_t h : live) {
-        if (state[h] != kUndecided) continue;
-        bool holds_all = true;
-        for (index_t v : corners_of(sorted[h]))
-          if (reservation(v).load(std::memory_order_relaxed) != h) {
-            holds_all = false;  // an earlier neighbour is undecided
-            break;
-          }
-        if (!holds_all) {
-          live[kept++] = h;
-          continue;
-        }
-        state[h] = conflicts(h) ? kOut : kIn;
-        if (state[h] == kIn) accept(h);
-      }
-      live.resize(kept);
-    });
-    num_live = 0;
-    for (const auto& live : lanes) num_live += live.size();
-  }
+    return num_live != 0 || begin != end;
+  };
+  if (n > 0) run_lockstep(num_lanes, step, next_round);
   std::vector<std::uint8_t> selected(n);
   for (std::size_t i = 0; i < n; ++i) selected[i] = state[i] == kIn ? 1 : 0;
   return selected;
