@@ -68,6 +68,26 @@ TEST(Lockstep, NestedRunsFinish) {
   EXPECT_EQ(failures.load(), 0);
 }
 
+TEST(Lockstep, ParallelLoopsInsideStepsFinish) {
+  // Without isolation, a step waiting for its inner loop picked up a sibling lockstep task,
+  // which spun for a phase that the waiting step held up (a hang within seconds; review).
+  std::atomic<int> failures{0};
+  oneapi::tbb::parallel_for(0, 8, [&](int) {
+    std::atomic<long> sum{0};
+    run_lockstep(
+        3,
+        [&](std::uint64_t, std::size_t) {
+          oneapi::tbb::parallel_for(0, 64, [&](int i) { sum += i; });
+        },
+        [&](std::uint64_t phase) {
+          oneapi::tbb::parallel_for(0, 16, [&](int i) { sum += i; });
+          return phase < 200;
+        });
+    if (sum.load() != 201 * (3 * 2016 + 120)) ++failures;
+  });
+  EXPECT_EQ(failures.load(), 0);
+}
+
 TEST(Lockstep, ExceptionsReachTheCaller) {
   for (std::size_t lanes : {1, 2, 4}) {
     std::atomic<int> steps_after{0};
