@@ -202,9 +202,15 @@ double average_edge_length(const TriSurface& surface) {
 }
 
 double enclosed_volume(const TriSurface& s) {
+  if (s.tris.empty()) return 0;
+  // Cones from the bounding box's centre, not the origin: far from the origin (a part at 1e6
+  // from it) each origin cone is ~1e18 and their sum lost a volume of 2 in the rounding (it came
+  // out negative). A closed surface encloses the same volume from any apex.
+  const BoundingBox box = bounding_box(s.points);
+  const Vec3 c = 0.5 * (box.min + box.max);
   return deterministic_sum(s.tris.size(), 0.0, [&](std::size_t t) {
     const Tri& f = s.tris[t];
-    return s.points[f[0]].dot(s.points[f[1]].cross(s.points[f[2]])) / 6.0;
+    return (s.points[f[0]] - c).dot((s.points[f[1]] - c).cross(s.points[f[2]] - c)) / 6.0;
   });
 }
 

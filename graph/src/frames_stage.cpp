@@ -9,7 +9,9 @@ namespace hexflow::graph {
 
 FrameStage run_frame_stage(const std::filesystem::path& input, const FrameStageOptions& options) {
   FrameStage s;
-  s.input = load_tet_input(input, options.input);
+  TetInputOptions in = options.input;
+  if (in.surface_max_default_edge <= 0 && options.size > 0) in.surface_max_default_edge = options.size;  // as the pipeline
+  s.input = load_tet_input(input, in);
   const auto t0 = std::chrono::steady_clock::now();
   kernels::FrameFieldParams params;
   params.size = options.size;

@@ -144,6 +144,9 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     run.timed(Stage::TetInput, [&] {
       TetInputOptions in = options.input;
       in.renumber = true;  // nothing the pipeline writes names an input vertex or tet
+      // A surface tetrahedralized at the hex size asked for, where its own default is coarser
+      // (on tets several times the hex size, PGP cannot carry the periods: 2% hexes).
+      if (in.surface_max_default_edge <= 0 && options.size > 0) in.surface_max_default_edge = options.size;
       out.input = load_tet_input(input, in);
       if (options.max_memory_bytes > 0) {
         const std::size_t need = estimated_peak_bytes(out.input.mesh.tets.size());

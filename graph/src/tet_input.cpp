@@ -74,6 +74,7 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     const TriSurface surface = io::read_surface(path);
     kernels::TetrahedralizeParams params;
     params.target_edge = options.surface_target_edge;
+    params.max_default_edge = options.surface_max_default_edge;
     params.radius_edge_ratio = options.surface_quality;
     kernels::TetrahedralizeResult r;
     try {
@@ -87,6 +88,8 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     in.target_edge = r.target_edge;
     in.steiner_points = r.steiner_points;
     in.steiner_cap = r.steiner_cap;
+    in.tetgen_switches = r.switches;
+    in.quality_dropped = r.quality_dropped;
   } else {
     const HexDomMesh m = io::read_volume(path).mesh;
     if (m.num_cells() != m.tets.size())

@@ -11,6 +11,7 @@
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "support/cad_cylinder.h"
 #include "support/cli_run.h"
 #include "hexflow/graph/pipeline.h"
 #include "support/temp_dir.h"
@@ -207,6 +208,22 @@ TEST_F(MeshCli, SameBytesAtOneAndTwoThreads) {
   EXPECT_LE(j1["check"]["partition"]["relative_difference"].get<double>(), 1e-12);
   EXPECT_NEAR(j1["check"]["partition"]["volume_as_tets"].get<double>(), j1["tprime"]["volume"].get<double>(),
               1e-12 * j1["tprime"]["volume"].get<double>());
+}
+
+// A surface triangulated coarsely (a CAD cylinder: average edge 1.6 at radius 1) is
+// tetrahedralized at the hex size asked for, not at its average edge: on tets of about 1.1 the
+// parameterization at 0.25 left 36% hexes by count (7300 tets); now 51% on tets of about 0.2.
+TEST_F(MeshCli, CoarseSurfaceIsTetrahedralizedAtTheHexSize) {
+  const std::string in = path("cad.off");
+  io::write_off(in, test::cad_cylinder(24, 1, 3), {});
+  const CliRun r = hexflow_cli({"mesh", in, "-o", path("cad.mesh"), "--size", "0.25", "--quiet", "--report", path("cad.json")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::read_file(path("cad.json")));
+  EXPECT_LT(j["input"]["avg_edge"].get<double>(), 0.3);
+  EXPECT_NE(j["input"]["tetgen_switches"].get<std::string>().find('a'), std::string::npos);
+  EXPECT_GT(j["output"]["hnbr"].get<double>(), 45.0);
+  EXPECT_GT(j["output"]["hvol"].get<double>(), 78.0);
+  EXPECT_TRUE(j["ok"].get<bool>());
 }
 
 TEST_F(MeshCli, ErrorsAreOneLine) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "hexflow/datasets/catalog.h"
 #include "hexflow/datasets/structured_grid.h"
 #include "hexflow/engine/surface_mesh.h"
 
@@ -122,6 +123,16 @@ TEST(SurfaceCheck, FlipNegatesTheVolume) {
   flip_orientation(s);
   EXPECT_NEAR(enclosed_volume(s), -1.0 / 6, 1e-15);
   EXPECT_TRUE(check_surface(s).oriented());
+}
+
+// Far from the origin the cones from it are ~1e18 each: their sum lost a volume of 2 in the
+// rounding (a box at 1e6 came out inverted); from the box's centre the volume is exact.
+TEST(SurfaceCheck, EnclosedVolumeFarFromTheOrigin) {
+  TriSurface s = datasets::make_model("box", 0.1).surface;  // [0,2]x[0,1]x[0,1]
+  EXPECT_NEAR(enclosed_volume(s), 2.0, 1e-12);
+  for (Vec3& p : s.points) p += Vec3(1e6, -1e6, 1e6);
+  EXPECT_NEAR(enclosed_volume(s), 2.0, 1e-6);
+  EXPECT_NEAR(check_surface(s).signed_volume, 2.0, 1e-6);
 }
 
 }  // namespace

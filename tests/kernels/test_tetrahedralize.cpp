@@ -7,6 +7,8 @@
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/tetgen/tetrahedralize.h"
+#include "hexflow/engine/self_intersection.h"
+#include "support/cad_cylinder.h"
 #include "support/datasets_dir.h"
 
 namespace hexflow {
@@ -33,6 +35,45 @@ TEST(Tetrahedralize, CatalogPrimitivesKeepTheirExactVolume) {
     EXPECT_NEAR(total_volume(r.mesh), model.exact_volume, 1e-12 * model.exact_volume) << info.name;
     EXPECT_GE(r.mesh.points.size(), model.surface.points.size());
   }
+}
+
+// On a CAD cylinder's long thin triangles TetGen's quality refinement left boundaries that the
+// pipeline refuses (zero-area triangles from rounded midpoints of long edges; at other sizes,
+// boundary triangles touching): at every size the mesh returned has a valid boundary (the run
+// repeated at other volume bounds, at worst without the quality switch) and the exact volume.
+TEST(Tetrahedralize, LongThinTrianglesGiveAValidBoundary) {
+  const TriSurface cyl = test::cad_cylinder(24, 1, 3);
+  for (double h : {0.35, 0.3, 0.25, 0.2, 0.15}) {
+    kernels::TetrahedralizeParams p;
+    p.target_edge = h;
+    const auto r = kernels::tetrahedralize_surface(cyl, p);
+    const std::string what = "h = " + std::to_string(h) + ", " + r.switches;
+    expect_valid_solid_mesh(cyl, r, 1e-12, what);
+    const TriSurface b = extract_boundary(r.mesh, build_tet_adjacency(r.mesh)).surface;
+    const SurfaceCheck check = check_surface(b);
+    EXPECT_EQ(check.degenerate_triangles, 0u) << what;
+    EXPECT_EQ(find_self_intersections(b).count, 0u) << what;
+    EXPECT_EQ(r.quality_dropped, r.switches.find('q') == std::string::npos) << what;
+  }
+}
+
+// The default target edge (the surface's average) under a cap: the hex size a pipeline asks for.
+TEST(Tetrahedralize, DefaultTargetEdgeIsCapped) {
+  const TriSurface cyl = test::cad_cylinder(24, 1, 3);
+  const double average = average_edge_length(cyl);
+  EXPECT_GT(average, 1.5);  // the CAD triangulation's long triangles
+  kernels::TetrahedralizeParams p;
+  p.radius_edge_ratio = 0;  // the volume bound alone: the sizes compare directly
+  EXPECT_DOUBLE_EQ(kernels::tetrahedralize_surface(cyl, p).target_edge, average);
+  p.max_default_edge = 0.3;
+  const auto capped = kernels::tetrahedralize_surface(cyl, p);
+  EXPECT_DOUBLE_EQ(capped.target_edge, 0.3);
+  EXPECT_GT(capped.mesh.tets.size(), 9.3 / (std::pow(0.3, 3) / (6 * std::sqrt(2.0))) / 2);
+  p.max_default_edge = 10;  // above the average: no effect
+  EXPECT_DOUBLE_EQ(kernels::tetrahedralize_surface(cyl, p).target_edge, average);
+  p.target_edge = 0.5;  // an explicit target ignores the cap
+  p.max_default_edge = 0.3;
+  EXPECT_DOUBLE_EQ(kernels::tetrahedralize_surface(cyl, p).target_edge, 0.5);
 }
 
 TEST(Tetrahedralize, FinerTargetGivesMoreTets) {

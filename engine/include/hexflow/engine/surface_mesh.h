@@ -73,7 +73,8 @@ void flip_orientation(TriSurface& surface);
 /// Mean length of the surface's unique edges.
 double average_edge_length(const TriSurface& surface);
 
-/// Enclosed signed volume (divergence theorem, deterministic sum).
+/// Enclosed signed volume (divergence theorem about the bounding box centre, deterministic sum;
+/// for a closed surface the apex does not matter).
 double enclosed_volume(const TriSurface& surface);
 
 }  // namespace hexflow

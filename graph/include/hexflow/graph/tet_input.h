@@ -11,6 +11,9 @@ namespace hexflow::graph {
 
 struct TetInputOptions {
   double surface_target_edge = 0;  ///< for surface inputs: TetGen target edge (0 = surface average)
+  /// For surface inputs without a target edge: the default's upper bound (0 = none); the pipeline
+  /// passes the hex size asked for, so that tets are never much coarser than the hexes.
+  double surface_max_default_edge = 0;
   double surface_quality = 1.414;  ///< TetGen radius-edge bound (0 = none)
   /// Renumber the mesh along a Morton curve (engine/spatial_order.h): for callers whose output
   /// names no input vertex or tet (the pipeline), where it makes every later stage's neighbour
@@ -26,6 +29,10 @@ struct TetInput {
   double target_edge = 0;        ///< TetGen's target edge (surface inputs)
   std::size_t steiner_points = 0;
   std::size_t steiner_cap = 0;  ///< TetGen's bound on them (0: none); reached: refinement cut short
+  std::string tetgen_switches;  ///< the switches of TetGen's accepted run (surface inputs)
+  /// TetGen's quality refinement was asked for but dropped: every refined mesh had a tet with a
+  /// zero-area face (kernels/tetgen/tetrahedralize.h).
+  bool quality_dropped = false;
   std::size_t flipped_tets = 0;  ///< tets of a negatively oriented mesh that were reoriented
   TetAdjacency adjacency;        ///< of mesh, built by the validation (no stage builds it again)
   double seconds = 0;            ///< wall time of reading + tetrahedralizing
