@@ -117,7 +117,8 @@ Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
   auto a = std::make_shared<MeshArgs>();
   cmd->add_option("INPUT", a->in, "Tet mesh (.mesh .node .msh .vtu) or closed surface (.off .obj .stl)")->required();
   cmd->add_option("-o,--output", a->out, "Output hex-dominant mesh (.mesh .vtu .msh)")->required();
-  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length)")
+  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length; a surface input is "
+                                     "tetrahedralized at most at this size)")
       ->check(positive_number());
   cmd->add_option("--size-field", a->size_field,
                   "Per-vertex size: 'linear:x|y|z:H0:H1' or a file with one size per vertex (overrides --size)");
