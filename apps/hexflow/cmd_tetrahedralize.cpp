@@ -38,10 +38,10 @@ int tetrahedralize(const TetrahedralizeArgs& a, Streams io) {
     io.out << fmt::format("note: TetGen's quality refinement stopped at its cap of {} Steiner points (small angles "
                           "in the surface); some tets may exceed the radius-edge bound {}\n",
                           t.steiner_cap, a.quality);
-  if (t.quality_dropped)
-    io.out << fmt::format("note: without TetGen's quality refinement (radius-edge bound {}): with it, its meshes had "
-                          "tets with a zero-area face on long input edges\n",
-                          a.quality);
+  if (!t.tetgen_retry_reason.empty())
+    io.out << fmt::format("note: TetGen was run again (its first mesh's boundary: {}); kept its run with switches {}{}\n",
+                          t.tetgen_retry_reason, t.tetgen_switches,
+                          t.quality_dropped ? ", without the quality refinement" : "");
   return 0;
 }
 }  // namespace

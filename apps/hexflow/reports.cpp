@@ -178,6 +178,7 @@ nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::jso
     j["input"]["quality_refinement_capped"] = r.input.steiner_cap && r.input.steiner_points >= r.input.steiner_cap;
     j["input"]["quality_refinement_dropped"] = r.input.quality_dropped;
     j["input"]["tetgen_switches"] = r.input.tetgen_switches;
+    j["input"]["tetgen_retry_reason"] = r.input.tetgen_retry_reason;
   }
   j["output"] = {{"vertices", row.vertices},
                  {"hexahedra", cells(CellType::Hex)},

@@ -29,10 +29,11 @@ const char* stage_name(Stage s) {
   return names[static_cast<std::size_t>(s)];
 }
 
-std::size_t estimated_peak_bytes(std::size_t tets) {
-  constexpr std::size_t kBase = std::size_t{128} << 20, kPerTet = 1024;
-  return kBase + kPerTet * tets;
-}
+namespace {
+constexpr std::size_t kPeakBase = std::size_t{128} << 20, kPeakPerTet = 1024;
+}  // namespace
+
+std::size_t estimated_peak_bytes(std::size_t tets) { return kPeakBase + kPeakPerTet * tets; }
 
 namespace {
 
@@ -147,7 +148,20 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
       // A surface tetrahedralized at the hex size asked for, where its own default is coarser
       // (on tets several times the hex size, PGP cannot carry the periods: 2% hexes).
       if (in.surface_max_default_edge <= 0 && options.size > 0) in.surface_max_default_edge = options.size;
-      out.input = load_tet_input(input, in);
+      // A surface's tets within --max-memory, refused before TetGen builds them (a fine --size
+      // on a coarse part: 9 M tets took 50 s and 1.7 GB before the check after the stage).
+      if (options.max_memory_bytes > 0) {
+        // estimated_peak_bytes inverted (below its base, no tet fits: a budget under one)
+        in.surface_max_tets = options.max_memory_bytes > kPeakBase
+                                  ? static_cast<double>((options.max_memory_bytes - kPeakBase) / kPeakPerTet)
+                                  : 0.5;
+      }
+      try {
+        out.input = load_tet_input(input, in);
+      } catch (const ResourceError& e) {
+        throw ResourceError(std::string(e.what()) + " tets that --max-memory " + mib(options.max_memory_bytes) +
+                            " allows: stopped before TetGen");
+      }
       if (options.max_memory_bytes > 0) {
         const std::size_t need = estimated_peak_bytes(out.input.mesh.tets.size());
         if (need > options.max_memory_bytes)

@@ -75,12 +75,15 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     kernels::TetrahedralizeParams params;
     params.target_edge = options.surface_target_edge;
     params.max_default_edge = options.surface_max_default_edge;
+    params.max_tets = options.surface_max_tets;
     params.radius_edge_ratio = options.surface_quality;
     kernels::TetrahedralizeResult r;
     try {
       r = kernels::tetrahedralize_surface(surface, params);
     } catch (const GeometryError& e) {
       throw GeometryError(path.string() + ": " + e.what());
+    } catch (const ResourceError& e) {
+      throw ResourceError(path.string() + ": " + e.what());
     }
     in.mesh = std::move(r.mesh);
     in.from_surface = true;
@@ -90,6 +93,7 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     in.steiner_cap = r.steiner_cap;
     in.tetgen_switches = r.switches;
     in.quality_dropped = r.quality_dropped;
+    in.tetgen_retry_reason = r.retry_reason;
   } else {
     const HexDomMesh m = io::read_volume(path).mesh;
     if (m.num_cells() != m.tets.size())

@@ -321,6 +321,7 @@ TEST_F(MeshCli, MaxMemoryStopsEarlyWithoutOutput) {
   EXPECT_EQ(std::count(low.err.begin(), low.err.end(), '\n'), 1) << low.err;
   EXPECT_NE(low.err.find(box), std::string::npos) << low.err;
   EXPECT_NE(low.err.find("--max-memory 64 MiB"), std::string::npos) << low.err;
+  EXPECT_NE(low.err.find("before TetGen"), std::string::npos) << low.err;  // a surface: refused before it runs
   EXPECT_FALSE(std::filesystem::exists(dir / "o.mesh"));
   const CliRun ok = hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--max-memory", "64G", "--quiet"});
   EXPECT_EQ(ok.code, 0) << ok.err;

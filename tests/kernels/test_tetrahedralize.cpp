@@ -43,18 +43,44 @@ TEST(Tetrahedralize, CatalogPrimitivesKeepTheirExactVolume) {
 // repeated at other volume bounds, at worst without the quality switch) and the exact volume.
 TEST(Tetrahedralize, LongThinTrianglesGiveAValidBoundary) {
   const TriSurface cyl = test::cad_cylinder(24, 1, 3);
-  for (double h : {0.35, 0.3, 0.25, 0.2, 0.15}) {
+  TriSurface huge = cyl;  // the same scaled by 1e4: other midpoints (review)
+  for (Vec3& p : huge.points) p *= 1e4;
+  struct Case {
+    const TriSurface* surface;
+    double h, quality;
+  };
+  std::vector<Case> cases;
+  for (double h : {0.35, 0.3, 0.15}) cases.push_back({&cyl, h, 1.414});  // 0.3: a smaller bound; 0.35, 0.15: no q
+  cases.push_back({&cyl, 0.2, 0});  // no quality refinement asked for
+  cases.push_back({&huge, 2500, 1.414});  // only the input's triangles kept give a valid boundary
+  for (const Case& c : cases) {
     kernels::TetrahedralizeParams p;
-    p.target_edge = h;
-    const auto r = kernels::tetrahedralize_surface(cyl, p);
-    const std::string what = "h = " + std::to_string(h) + ", " + r.switches;
-    expect_valid_solid_mesh(cyl, r, 1e-12, what);
+    p.target_edge = c.h;
+    p.radius_edge_ratio = c.quality;
+    const auto r = kernels::tetrahedralize_surface(*c.surface, p);
+    const std::string what = "h = " + std::to_string(c.h) + ", " + r.switches;
+    expect_valid_solid_mesh(*c.surface, r, 1e-12, what);
     const TriSurface b = extract_boundary(r.mesh, build_tet_adjacency(r.mesh)).surface;
     const SurfaceCheck check = check_surface(b);
     EXPECT_EQ(check.degenerate_triangles, 0u) << what;
     EXPECT_EQ(find_self_intersections(b).count, 0u) << what;
-    EXPECT_EQ(r.quality_dropped, r.switches.find('q') == std::string::npos) << what;
+    EXPECT_EQ(r.quality_dropped, c.quality > 0 && r.switches.find('q') == std::string::npos) << what;
+    if (r.retry_reason.empty()) {  // the first run kept: quality as asked, the surface split
+      EXPECT_EQ(r.switches.find('q') != std::string::npos, c.quality > 0) << what;
+      EXPECT_EQ(r.switches.find('Y'), std::string::npos) << what;
+    }
   }
+}
+
+// A budget of tets is refused before TetGen runs, as a resource error.
+TEST(Tetrahedralize, TetBudgetIsCheckedFirst) {
+  const TriSurface cyl = test::cad_cylinder(24, 1, 3);
+  kernels::TetrahedralizeParams p;
+  p.target_edge = 0.25;  // about 9.3 / (0.25^3 / 8.49) = 5.1 k tets
+  p.max_tets = 4'000;
+  EXPECT_THROW(kernels::tetrahedralize_surface(cyl, p), ResourceError);
+  p.max_tets = 6'000;
+  EXPECT_GT(kernels::tetrahedralize_surface(cyl, p).mesh.tets.size(), 4'000u);
 }
 
 // The default target edge (the surface's average) under a cap: the hex size a pipeline asks for.

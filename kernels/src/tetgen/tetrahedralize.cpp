@@ -1,7 +1,7 @@
 #include "hexflow/kernels/tetgen/tetrahedralize.h"
 
 #include <algorithm>
-#include <array>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -16,6 +16,12 @@
 namespace hexflow::kernels {
 
 namespace {
+std::string short_number(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
 std::string number(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", x);
@@ -56,11 +62,12 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   if (!shells.problem.empty()) throw GeometryError(shells.problem);
 
   TetrahedralizeResult result;
+  double uncapped = 0;  // the default before its cap (0: an explicit target)
   if (params.target_edge > 0) {
     result.target_edge = params.target_edge;
   } else {
-    result.target_edge = average_edge_length(surface);
-    if (params.max_default_edge > 0) result.target_edge = std::min(result.target_edge, params.max_default_edge);
+    uncapped = average_edge_length(surface);
+    result.target_edge = params.max_default_edge > 0 ? std::min(uncapped, params.max_default_edge) : uncapped;
   }
   if (!std::isfinite(result.target_edge) || result.target_edge <= 0)
     throw GeometryError("cannot derive a positive target edge length from the surface");
@@ -68,47 +75,73 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   const double regular = std::pow(result.target_edge, 3) / (6.0 * std::sqrt(2.0));
   const double estimate = check.signed_volume / regular;
   if (!(estimate < 4e8))
-    throw GeometryError("a target edge of " + number(result.target_edge) + " would make about " +
+    throw GeometryError("a target edge of " + short_number(result.target_edge) + " would make about " +
                         std::to_string(static_cast<long long>(std::min(estimate, 1e18))) +
                         " tets (more than 400 million): choose a larger size");
+  if (params.max_tets > 0 && !(estimate <= params.max_tets))
+    throw ResourceError("a target edge of " + short_number(result.target_edge) + " would make about " +
+                        std::to_string(static_cast<long long>(estimate)) + " tets, more than the budget of " +
+                        std::to_string(static_cast<long long>(params.max_tets)));
 
   // p: PLC input; q: radius-edge bound; a: volume bound of a regular tet of the target edge
   // (h^3 / (6 sqrt 2)); M: never merge nearly coplanar facets (that would move the boundary);
   // Y: no Steiner points on the surface; Q: quiet.
-  auto switches = [&](double volume_bound, bool quality) {
+  struct Attempt {
+    double edge;        // the target edge
+    double bound;       // x the volume of its regular tet
+    bool quality;       // the radius-edge refinement
+    bool keep_surface;  // Y
+  };
+  auto switches = [&](const Attempt& at) {
     std::string sw = "p";
-    if (quality) sw += "q" + number(params.radius_edge_ratio);
+    if (at.quality) sw += "q" + number(params.radius_edge_ratio);
+    const double volume_bound = std::pow(at.edge, 3) / (6.0 * std::sqrt(2.0)) * at.bound;
     sw += "a" + number(volume_bound);
     // TetGen's quality refinement can run away near small input angles: on the gear's surface
     // at size 0.0926 it kept inserting points for minutes (millions of them); at 0.0906 it
     // stopped after 67 k. Normal runs need about 1.25 points per regular tet of the volume
     // bound plus up to ~10 per surface vertex (grading away from a surface finer than the
     // target: gear at 0.15, 30.6 k); four times that bounds the work and leaves normal runs alone.
-    if (quality) {
+    result.steiner_cap = 0;
+    if (at.quality) {
       // TetGen reads the number as an int.
-      result.steiner_cap = std::min<std::size_t>(static_cast<std::size_t>(5 * estimate) + 40 * surface.points.size() + 1000,
+      result.steiner_cap = std::min<std::size_t>(static_cast<std::size_t>(5 * check.signed_volume / volume_bound) + 40 * surface.points.size() + 1000,
                                                  std::numeric_limits<int>::max());
       sw += "S" + std::to_string(result.steiner_cap);
-    } else {
-      result.steiner_cap = 0;
     }
-    if (!params.split_boundary) sw += "Y";
+    if (at.keep_surface) sw += "Y";
     return sw + "MQ";
   };
-  // The quality refinement splits long input edges at their midpoints; rounded off the line, a
-  // midpoint can leave a tet on the surface whose boundary face is its two neighbours on the edge
-  // and itself: a valid TetGen mesh (its exact predicates see a sliver), but a boundary triangle
-  // of zero area to every later stage, or boundary triangles that touch (a 24-gon cylinder with
-  // fan caps, 92 triangles, at sizes 0.15-0.35). Another volume bound moves the midpoints;
-  // without the quality switch no edge is split so. So the boundary is checked as the pipeline
-  // will check it, and the run repeated where it fails.
+  // TetGen splits long input edges at rounded midpoints (the quality refinement, and the volume
+  // bound's refinement too); a midpoint off the line can leave a tet on the surface whose
+  // boundary face is its two neighbours on the edge and itself: a valid TetGen mesh (its exact
+  // predicates see a sliver), but a boundary triangle of zero area to every later stage, or
+  // boundary triangles that touch (a 24-gon cylinder with fan caps, 92 triangles, at sizes
+  // 0.15-0.35, and scaled by 1e4). Other volume bounds change which edges are split. So the
+  // boundary is checked as the pipeline will check it and the run repeated where it fails: with
+  // the quality switch at 1, 0.9, 0.8 of the bound, then without it at 1 and 0.9; a capped
+  // default then the same at the surface's average edge (what the cap replaced); at last the
+  // input's triangles kept as the boundary (Y: valid, the input passed these checks, but long
+  // triangles then stay unrefined and so do the tets at them).
   const bool quality = params.radius_edge_ratio > 0;
-  const std::array<double, 3> bounds = {1.0, 0.9, 0.8};
-  for (std::size_t attempt = 0;; ++attempt) {
-    const bool last = !quality || attempt == bounds.size();
-    const std::string sw = switches(regular * (last ? 1.0 : bounds[attempt]), quality && !last);
+  std::vector<Attempt> attempts;
+  std::vector<double> edges = {result.target_edge};
+  if (uncapped > result.target_edge) edges.push_back(uncapped);
+  for (double edge : edges) {
+    if (quality)
+      for (double b : {1.0, 0.9, 0.8}) attempts.push_back({edge, b, true, !params.split_boundary});
+    if (params.split_boundary)
+      for (double b : {1.0, 0.9}) attempts.push_back({edge, b, false, false});
+  }
+  attempts.push_back({result.target_edge, 1.0, false, true});
+  std::string first_problem;
+  for (std::size_t k = 0;; ++k) {
+    const Attempt& at = attempts[k];
+    const std::string sw = switches(at);
     detail::TetgenRun run = detail::run_tetgen_plc(surface.points, surface.tris, sw, shells.cavity_points);
     result.switches = sw;
+    result.target_edge = at.edge * std::cbrt(at.bound);  // the edge of the volume bound used
+    result.quality_dropped = quality && !at.quality;
     result.input_vertices = surface.points.size();
     result.steiner_points = run.points_out.size() > surface.points.size() ? run.points_out.size() - surface.points.size() : 0;
     result.mesh.points = std::move(run.points_out);
@@ -116,15 +149,17 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
     for (const Tet& t : result.mesh.tets)
       for (index_t v : t)
         if (v >= result.mesh.points.size()) throw InternalError("TetGen returned an out-of-range vertex", std::source_location::current());
+    if (result.mesh.tets.empty()) throw GeometryError("TetGen produced no tetrahedra");
     orient_tets_positive(result.mesh);
     const TetOrientation o = classify_tets(result.mesh);
     if (o.degenerate) throw InternalError("TetGen returned " + std::to_string(o.degenerate) + " flat tets", std::source_location::current());
     const std::string problem = boundary_problem(result.mesh);
-    result.quality_dropped = quality && last;
     if (problem.empty()) break;
-    if (last) throw GeometryError("TetGen's mesh of the surface has an invalid boundary even without quality refinement: " + problem);
+    if (first_problem.empty()) first_problem = problem;
+    result.retry_reason = first_problem;
+    if (k + 1 == attempts.size())
+      throw GeometryError("TetGen's mesh of the surface has an invalid boundary even with the input's triangles kept: " + problem);
   }
-  if (result.mesh.tets.empty()) throw GeometryError("TetGen produced no tetrahedra");
   return result;
 }
 

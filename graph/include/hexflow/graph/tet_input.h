@@ -15,6 +15,9 @@ struct TetInputOptions {
   /// passes the hex size asked for, so that tets are never much coarser than the hexes.
   double surface_max_default_edge = 0;
   double surface_quality = 1.414;  ///< TetGen radius-edge bound (0 = none)
+  /// For surface inputs: refuse (ResourceError) before TetGen when it would make more tets than
+  /// this (0 = no budget); the pipeline's --max-memory.
+  double surface_max_tets = 0;
   /// Renumber the mesh along a Morton curve (engine/spatial_order.h): for callers whose output
   /// names no input vertex or tet (the pipeline), where it makes every later stage's neighbour
   /// reads cache-friendly. Errors still name the file's vertices and tets.
@@ -33,6 +36,7 @@ struct TetInput {
   /// TetGen's quality refinement was asked for but dropped: every refined mesh had a tet with a
   /// zero-area face (kernels/tetgen/tetrahedralize.h).
   bool quality_dropped = false;
+  std::string tetgen_retry_reason;  ///< why TetGen was rerun (empty: its first mesh was kept)
   std::size_t flipped_tets = 0;  ///< tets of a negatively oriented mesh that were reoriented
   TetAdjacency adjacency;        ///< of mesh, built by the validation (no stage builds it again)
   double seconds = 0;            ///< wall time of reading + tetrahedralizing

@@ -20,11 +20,14 @@ struct TetrahedralizeParams {
   /// Allow Steiner points on the surface (needed when target_edge is much finer than the
   /// surface); the points stay on the input triangles, so the enclosed volume is unchanged.
   bool split_boundary = true;
+  /// Refuse (ResourceError) before TetGen runs when the volume bound asks for more tets than
+  /// this (0: no budget; 400 million, what 32-bit ids allow, is refused always).
+  double max_tets = 0;
 };
 
 struct TetrahedralizeResult {
   TetMesh mesh;                      ///< positively oriented tets
-  double target_edge = 0;            ///< the edge length actually asked for
+  double target_edge = 0;            ///< the edge of the volume bound of the run kept
   std::size_t input_vertices = 0;
   std::size_t steiner_points = 0;    ///< vertices TetGen added
   /// The bound on steiner_points passed to TetGen (its -S switch; 0: none, without quality
@@ -36,12 +39,14 @@ struct TetrahedralizeResult {
   /// triangles where TetGen split long input edges (see tetrahedralize.cpp). The mesh kept has
   /// no radius-edge bound.
   bool quality_dropped = false;
+  /// Why TetGen was rerun (the first refused boundary's problem); empty if its first run was kept.
+  std::string retry_reason;
 };
 
 /// Tetrahedralizes the solid bounded by `surface`. Throws GeometryError if the surface is not a
 /// closed, manifold, consistently oriented, positive-volume boundary (SurfaceCheck), or if
 /// TetGen rejects it (self-intersections, features too small) or even its unrefined mesh has an
-/// invalid boundary; InternalError if TetGen fails.
+/// invalid boundary; ResourceError above params.max_tets; InternalError if TetGen fails.
 TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const TetrahedralizeParams& params);
 
 }  // namespace hexflow::kernels
