@@ -1,5 +1,6 @@
 #include "hexflow/engine/geometry.h"
 
+#include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_reduce.h>
 
 #include <array>
@@ -80,6 +81,26 @@ BoundingBox bounding_box(std::span<const Vec3> points) {
         a.extend(b);
         return a;
       });
+}
+
+Vec3 local_origin(std::span<const Vec3> points) {
+  Vec3 origin = Vec3::Zero();
+  if (points.empty()) return origin;
+  const BoundingBox box = bounding_box(points);
+  for (int d = 0; d < 3; ++d) {
+    const double centre = 0.5 * (box.min[d] + box.max[d]), extent = box.max[d] - box.min[d];
+    // |p - c| <= extent / 2 <= |c| / 4: p lies within [c / 2, 2 c], where p - c is exact.
+    if (std::isfinite(centre) && std::abs(centre) >= 2 * extent) origin[d] = centre;
+  }
+  return origin;
+}
+
+void translate(std::span<Vec3> points, const Vec3& by) {
+  if (by == Vec3::Zero()) return;
+  oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, points.size(), kGrainCheap),
+                            [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i) points[i] += by;
+                            });
 }
 
 }  // namespace hexflow

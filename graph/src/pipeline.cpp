@@ -68,6 +68,16 @@ struct Run {
   std::vector<std::uint8_t> selected;
   std::unique_ptr<kernels::RemeshSupport> remesh_support;  // of dT, built beside FF and PGP
   std::atomic<int> failed_stage{-1};
+  // The stages run on the input moved by -origin (engine/geometry.h local_origin); files and the
+  // result are in the file's frame.
+  Vec3 origin = Vec3::Zero();
+
+  // A copy of `mesh` (anything with `points`) in the file's frame.
+  template <class M>
+  M in_file_frame(M mesh) const {
+    translate(mesh.points, origin);
+    return mesh;
+  }
 
   kernels::FrameInput frames() const { return {out.field.rotation, out.field.size}; }
 
@@ -170,6 +180,8 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
                               mib(options.max_memory_bytes) + ": stopped before the heavy stages");
       }
       run.adjacency = std::move(out.input.adjacency);  // built by the validation
+      run.origin = local_origin(out.input.mesh.points);
+      translate(out.input.mesh.points, -run.origin);
     });
     return InputMsg{};
   });
@@ -193,7 +205,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
       for (double h : out.field.size) sum += h;
       out.target_size = sum / static_cast<double>(std::max<std::size_t>(1, out.field.size.size()));
       if (run.dumping())
-        io::write_vtu(run.dump("frames.vtu"), to_hexdom(out.input.mesh), io::WriteOptions{options.force},
+        io::write_vtu(run.dump("frames.vtu"), run.in_file_frame(to_hexdom(out.input.mesh)), io::WriteOptions{options.force},
                       frame_field_vtu(out.field, out.input.mesh.tets.size()));
     });
     return FramesMsg{};
@@ -214,7 +226,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     run.timed(Stage::PointSet, [&] {
       run_extraction_step(*run.support, options.pointset, out.pointset);
       run.support.reset();  // edges, triangles and transport are not needed any more
-      if (run.dumping()) write_point_set(run.dump("points.xyz"), out.pointset.points, options.force);
+      if (run.dumping()) write_point_set(run.dump("points.xyz"), run.in_file_frame(out.pointset.points), options.force);
     });
     return PointsMsg{};
   });
@@ -235,7 +247,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
           rp.epsilon = options.epsilon;
           out.remesh = kernels::remesh_boundary({run.boundary.surface, p.points, on, run.remesh_support.get()}, rp);
           run.remesh_support.reset();
-          if (run.dumping()) io::write_obj(run.dump("border.obj"), out.remesh.border, io::WriteOptions{options.force});
+          if (run.dumping()) io::write_obj(run.dump("border.obj"), run.in_file_frame(out.remesh.border), io::WriteOptions{options.force});
         });
         return BorderMsg{};
       });
@@ -252,7 +264,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
       std::vector<index_t> source(r.old_vertex.size());
       for (std::size_t v = 0; v < source.size(); ++v) source[v] = out.tprime.source_point[r.old_vertex[v]];
       out.tprime.source_point = std::move(source);
-      if (run.dumping()) io::write_medit(run.dump("tprime.mesh"), to_hexdom(out.tprime.mesh), io::WriteOptions{options.force});
+      if (run.dumping()) io::write_medit(run.dump("tprime.mesh"), run.in_file_frame(to_hexdom(out.tprime.mesh)), io::WriteOptions{options.force});
     });
     return TPrimeMsg{};
   });
@@ -289,7 +301,10 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
   const InterruptCleanup unchecked_on_interrupt = unchecked.empty() ? InterruptCleanup() : InterruptCleanup(unchecked);
   flow::function_node<MeshMsg, WrittenMsg> output(g, serial, [&](MeshMsg) {
     run.timed(Stage::Output, [&] {
-      if (!unchecked.empty()) io::write_volume(unchecked, out.recombined.mesh, io::WriteOptions{true});
+      if (!unchecked.empty()) {
+        if (run.origin == Vec3::Zero()) io::write_volume(unchecked, out.recombined.mesh, io::WriteOptions{true});
+        else io::write_volume(unchecked, run.in_file_frame(out.recombined.mesh), io::WriteOptions{true});
+      }
     });
     return WrittenMsg{};
   });
@@ -350,6 +365,9 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
     throw;
   }
   if (!unchecked.empty()) publish_checked_output(unchecked, input, options, out.check);
+  for (auto* points : {&out.input.mesh.points, &out.tprime.mesh.points, &out.recombined.mesh.points,
+                       &out.remesh.border.points, &out.pointset.points.points})
+    translate(*points, run.origin);
   out.peak_memory_bytes = peak_rss_bytes();
   out.total_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   return out;

@@ -11,6 +11,7 @@
 #include "hexflow/engine/geometry.h"
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "support/cad_cylinder.h"
 #include "support/cli_run.h"
 #include "support/surface_join.h"
 #include "support/temp_dir.h"
@@ -152,6 +153,25 @@ TEST_F(HostileInputs, MalformedFilesAreRefusedInOneLine) {
   // A tet mesh whose tets are all flat.
   expect_refused(write_text("zero.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n4\n0 0 0 0\n1 0 0 0\n2 0 0 0\n"
                                          "3 0 0 0\nTetrahedra\n1\n1 2 3 4 0\nEnd\n"));
+}
+
+// A CAD cylinder (radius 1) 1e6 from the origin: the stages used to lose its border there
+// (vertices inside the solid, the check failing at 0.138 from the input against epsilon 0.05);
+// they now run next to the origin, the files in the input's frame.
+TEST_F(HostileInputs, CylinderFarFromTheOriginMeshesInItsFrame) {
+  TriSurface s = test::cad_cylinder(24, 1, 3);
+  for (Vec3& p : s.points) p += Vec3(1e6, -1e6, 1e6);
+  const std::string file = write_surface("far.off", s);
+  const test::CliRun r = test::run_hexflow({"mesh", file, "-o", path("far.mesh"), "--size", "0.25", "--quiet", "--dump", path("stages")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const HexDomMesh m = io::read_medit(path("far.mesh")).mesh;
+  const BoundingBox box = bounding_box(m.points);
+  EXPECT_NEAR(box.min.x(), 1e6 - 1, 0.05);
+  EXPECT_NEAR(box.max.z(), 1e6 + 3, 0.05);
+  EXPECT_GT(m.hexes.size(), 300u);
+  // The dumped T' is in the same frame: the standalone check regroups it.
+  const test::CliRun check = test::run_hexflow({"check", path("far.mesh"), "--ref", file, "--tets", path("stages/tprime.mesh")});
+  EXPECT_EQ(check.code, 0) << check.out << check.err;
 }
 
 // A solid far thinner than its point spacing everywhere (a hexahedron with one corner pulled

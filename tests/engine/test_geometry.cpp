@@ -91,6 +91,27 @@ TEST(Geometry, BoundingBoxOfPoints) {
   EXPECT_TRUE(bounding_box(std::vector<Vec3>{}).empty());
 }
 
+// A part far from the origin moves next to it and back without changing a bit; a part around
+// the origin (or at a distance below twice its extent) does not move.
+TEST(Geometry, LocalOriginMovesFarPartsExactly) {
+  std::vector<Vec3> near = {{0, 0, 0}, {2, 1, 1}, {0.3, 0.7, 0.1}, {1.9, 0.2, 0.99}};
+  EXPECT_EQ(local_origin(near), Vec3::Zero());
+  std::vector<Vec3> far = near;
+  for (Vec3& p : far) p = p * 0.1234567 + Vec3(1e6 + 0.1, -1e6 / 3, 12.0);
+  const Vec3 o = local_origin(far);
+  EXPECT_NEAR(o.x(), 1e6 + 0.1 + 0.1234567, 1e-9);
+  EXPECT_NEAR(o.y(), -1e6 / 3 + 0.0617, 1e-3);
+  EXPECT_NEAR(o.z(), 12.0 + 0.0617, 1e-3);  // 12.06 from 0, more than twice the extent 0.12
+  std::vector<Vec3> moved = far;
+  translate(moved, -o);
+  for (const Vec3& p : moved) EXPECT_LT(p.cwiseAbs().maxCoeff(), 0.2);
+  translate(moved, o);
+  EXPECT_EQ(moved, far);  // bit for bit: both differences were exact
+  EXPECT_EQ(local_origin(std::vector<Vec3>{}), Vec3::Zero());
+  std::vector<Vec3> straddling = {{-1, 5, 0}, {1, 6, 1}};  // y: centre 5.5, extent 1: moved
+  EXPECT_EQ(local_origin(straddling), Vec3(0, 5.5, 0));
+}
+
 TEST(Geometry, UniqueEdgesAndAverageEdgeLengthOfOneKuhnCube) {
   const TetMesh m = datasets::make_structured_grid(1, 1, 1, 2.0);
   // 12 cube edges, 6 face diagonals, 1 body diagonal, each counted once.

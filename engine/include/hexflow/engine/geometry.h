@@ -49,4 +49,13 @@ std::size_t first_out_of_range(std::span<const Vec3> points);
 /// Bounding box of a point array (parallel, deterministic).
 BoundingBox bounding_box(std::span<const Vec3> points);
 
+/// A translation that brings a part far from the origin next to it: per axis, the bounding
+/// box's centre where that is at least twice the box's extent from 0 (then every p - origin is
+/// exact, Sterbenz's lemma), else 0. Computing near the origin keeps the digits that a part at
+/// 1e6 spends on its position (a cylinder of radius 1 there lost its border).
+Vec3 local_origin(std::span<const Vec3> points);
+
+/// points[i] += by (parallel).
+void translate(std::span<Vec3> points, const Vec3& by);
+
 }  // namespace hexflow
