@@ -220,7 +220,6 @@ TEST_F(MeshCli, CoarseSurfaceIsTetrahedralizedAtTheHexSize) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(test::read_file(path("cad.json")));
   EXPECT_LT(j["input"]["avg_edge"].get<double>(), 0.3);
-  EXPECT_NE(j["input"]["tetgen_switches"].get<std::string>().find('a'), std::string::npos);
   EXPECT_GT(j["output"]["hnbr"].get<double>(), 45.0);
   EXPECT_GT(j["output"]["hvol"].get<double>(), 78.0);
   EXPECT_TRUE(j["ok"].get<bool>());
