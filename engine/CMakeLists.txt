@@ -10,6 +10,7 @@ add_library(hexflow_engine
   src/tet_adjacency.cpp
   src/surface_mesh.cpp
   src/surface_flips.cpp
+  src/surface_split.cpp
   src/surface_shells.cpp
   src/cell_tables.cpp
   src/hexdom_mesh.cpp

@@ -2,6 +2,7 @@
 add_library(hexflow_graph
   src/tet_input.cpp
   src/size_field.cpp
+  src/default_size.cpp
   src/frames_stage.cpp
   src/pointset_stage.cpp
   src/pipeline.cpp

@@ -62,6 +62,7 @@ int frames(const FramesArgs& a, Streams io) {
   io.out << fmt::format("energy {:.6g} -> {:.6g} in {} rounds, {} CG iterations; tet input {:.2f} s, frame field {:.2f} s\n",
                         f.energy_initial, f.energy_final, f.rounds, f.cg_iterations, s.input.seconds,
                         s.seconds_frame_field);
+  io.out << coarse_surface_size_note(s.input);
   return 0;
 }
 }  // namespace
@@ -72,7 +73,8 @@ Action add_frames_command(CLI::App& app, CommonOptions& common, Streams io) {
   auto a = std::make_shared<FramesArgs>();
   cmd->add_option("INPUT", a->in, "Tet mesh or closed surface")->required();
   cmd->add_option("-o,--output", a->out, "Output .vtu")->required();
-  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length)")
+  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length; for a surface whose "
+                                     "triangles are long against the solid, a CAD export, half its volume / area)")
       ->check(positive_number());
   cmd->add_option("--size-field", a->size_field,
                   "Per-vertex size: 'linear:x|y|z:H0:H1' or a file with one size per vertex (overrides --size)");

@@ -29,7 +29,7 @@ struct MeshArgs {
 nlohmann::json options_json(const MeshArgs& a) {
   return {{"input", a.in},
           {"output", a.out},
-          {"size", a.size > 0 ? nlohmann::json(a.size) : nlohmann::json("average input edge")},
+          {"size", a.size > 0 ? nlohmann::json(a.size) : nlohmann::json("default")},
           {"size_field", a.size_field},
           {"gamma", a.gamma},
           {"curl_correction", !a.no_curl},
@@ -64,6 +64,7 @@ void print_summary(std::ostream& out, const MeshArgs& a, const graph::PipelineRe
                      a.out, cells(CellType::Hex), cells(CellType::Prism), cells(CellType::Pyramid),
                      cells(CellType::Tet), s.sj_min, static_cast<double>(r.peak_memory_bytes) / (1 << 20),
                      oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism));
+  out << coarse_surface_size_note(r.input);
   out << "(dist: Hausdorff M->dT|dT->M before (dist1) and after (dist2) the refinement, % of the bounding-box "
          "diagonal; times in seconds)\n";
 }
@@ -117,8 +118,9 @@ Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
   auto a = std::make_shared<MeshArgs>();
   cmd->add_option("INPUT", a->in, "Tet mesh (.mesh .node .msh .vtu) or closed surface (.off .obj .stl)")->required();
   cmd->add_option("-o,--output", a->out, "Output hex-dominant mesh (.mesh .vtu .msh)")->required();
-  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length; a surface input is "
-                                     "tetrahedralized at most at this size)")
+  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length; for a surface "
+                                     "whose triangles are long against the solid, a CAD export, half its volume / area; "
+                                     "a surface input is tetrahedralized at most at this size)")
       ->check(positive_number());
   cmd->add_option("--size-field", a->size_field,
                   "Per-vertex size: 'linear:x|y|z:H0:H1' or a file with one size per vertex (overrides --size)");

@@ -81,6 +81,7 @@ int points(const PointsArgs& a, Streams io) {
                         "point set {:.2f} s\n",
                         fs.input.seconds, fs.seconds_frame_field, ps.seconds_curl, ps.seconds_pgp,
                         ps.seconds_extraction);
+  io.out << coarse_surface_size_note(fs.input);
   if (!ps.pgp.converged)
     io.err << fmt::format("warning: PGP's CG stopped at residual {:.3g} after {} iterations\n", ps.pgp.residual,
                           ps.pgp.iterations);
@@ -94,7 +95,8 @@ Action add_points_command(CLI::App& app, CommonOptions& common, Streams io) {
   auto a = std::make_shared<PointsArgs>();
   cmd->add_option("INPUT", a->in, "Tet mesh or closed surface")->required();
   cmd->add_option("-o,--output", a->out, "Output .xyz (x y z on_boundary regular) or .vtu (ParaView)")->required();
-  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length)")
+  cmd->add_option("--size", a->size, "Target hex edge length (default: the input's average edge length; for a surface whose "
+                                     "triangles are long against the solid, a CAD export, half its volume / area)")
       ->check(positive_number());
   cmd->add_option("--size-field", a->size_field,
                   "Per-vertex size: 'linear:x|y|z:H0:H1' or a file with one size per vertex (overrides --size)");

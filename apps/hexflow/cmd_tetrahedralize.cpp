@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
+#include "reports.h"
 #include "validators.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/io/atomic_file.h"
@@ -34,6 +35,10 @@ int tetrahedralize(const TetrahedralizeArgs& a, Streams io) {
                         "{:.3f} s)\n",
                         out.string(), t.mesh.points.size(), t.mesh.tets.size(), t.surface_triangles, t.target_edge,
                         t.steiner_points, t.seconds);
+  io.out << coarse_surface_size_note(t);
+  if (t.split_surface)
+    io.out << fmt::format("note: the surface was split down to the target edge (longest edges halved, flips within "
+                          "its planes) and kept as it is: its long triangles would leave TetGen's boundary invalid\n");
   if (t.steiner_cap && t.steiner_points >= t.steiner_cap)
     io.out << fmt::format("note: TetGen's quality refinement stopped at its cap of {} Steiner points (small angles "
                           "in the surface); some tets may exceed the radius-edge bound {}\n",
@@ -52,7 +57,8 @@ Action add_tetrahedralize_command(CLI::App& app, CommonOptions& common, Streams 
   auto a = std::make_shared<TetrahedralizeArgs>();
   cmd->add_option("SURFACE", a->in, "Closed surface (.obj .off .stl)")->required();
   cmd->add_option("-o,--output", a->out, "Output tet mesh (.mesh .msh .vtu .node)")->required();
-  cmd->add_option("--size", a->size, "Target tet edge length (default: the surface's average edge length)")
+  cmd->add_option("--size", a->size, "Target tet edge length (default: the surface's average edge length; where its triangles "
+                                     "are long against the solid, a CAD export, half its volume / area)")
       ->check(positive_number());
   cmd->add_option("--quality", a->quality, "TetGen radius-edge ratio bound (0: no quality refinement)")
       ->capture_default_str()

@@ -1,5 +1,6 @@
 #include "reports.h"
 
+#include <fmt/format.h>
 #include <oneapi/tbb/global_control.h>
 
 #include "hexflow/engine/io/atomic_file.h"
@@ -161,6 +162,15 @@ PaperRow paper_row(const graph::PipelineResult& r) {
   return row;
 }
 
+std::string coarse_surface_size_note(const graph::TetInput& input) {
+  const graph::SurfaceDefaultSize& d = input.default_size;
+  if (!(d.size > 0)) return {};
+  return fmt::format("note: size {:.4g} by default: the surface's triangles (average edge {:.4g}) are long against "
+                     "the solid (volume / area {:.4g}), so half that ratio{}; --size sets another\n",
+                     d.size, d.average_edge, d.thickness,
+                     d.tet_budget_bound ? fmt::format(", raised to stay near {:.0f} tets", graph::kCoarseSurfaceDefaultTets) : "");
+}
+
 nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::json& options) {
   nlohmann::json j;
   j["ok"] = true;
@@ -179,6 +189,13 @@ nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::jso
     j["input"]["quality_refinement_dropped"] = r.input.quality_dropped;
     j["input"]["tetgen_switches"] = r.input.tetgen_switches;
     j["input"]["tetgen_retry_reason"] = r.input.tetgen_retry_reason;
+    j["input"]["surface_split_to_target"] = r.input.split_surface;
+    const graph::SurfaceDefaultSize& d = r.input.default_size;
+    // The hex size a coarse surface got where none was given (null: its own edges made it).
+    j["input"]["coarse_surface_default_size"] =
+        d.size > 0 ? nlohmann::json{{"size", d.size}, {"thickness", d.thickness}, {"average_edge", d.average_edge},
+                                    {"tet_budget_bound", d.tet_budget_bound}}
+                   : nlohmann::json(nullptr);
   }
   j["output"] = {{"vertices", row.vertices},
                  {"hexahedra", cells(CellType::Hex)},

@@ -20,6 +20,10 @@ nlohmann::json recombine_json(const kernels::RecombineStats& s, const std::vecto
 nlohmann::json check_json(const kernels::MeshCheckResult& c);
 nlohmann::json check_json(const graph::CheckRun& run);
 
+/// "note: ..." naming the default hex size a coarse surface got (graph::SurfaceDefaultSize), with
+/// a newline; "" where none was applied.
+std::string coarse_surface_size_note(const graph::TetInput& input);
+
 /// One row in the columns of the paper's Table I.
 struct PaperRow {
   std::size_t vertices = 0;  ///< of the output mesh (referenced by a cell)

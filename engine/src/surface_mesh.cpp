@@ -164,10 +164,7 @@ SurfaceCheck check_surface(const TriSurface& s) {
   c.unreferenced_vertices = static_cast<std::size_t>(std::count(used.begin(), used.end(), std::uint8_t{0}));
 
   c.signed_volume = enclosed_volume(s);
-  c.area = deterministic_sum(s.tris.size(), 0.0, [&](std::size_t t) {
-    const Tri& f = s.tris[t];
-    return triangle_area_vector(s.points[f[0]], s.points[f[1]], s.points[f[2]]).norm();
-  });
+  c.area = surface_area(s);
   return c;
 }
 
@@ -211,6 +208,13 @@ double enclosed_volume(const TriSurface& s) {
   return deterministic_sum(s.tris.size(), 0.0, [&](std::size_t t) {
     const Tri& f = s.tris[t];
     return (s.points[f[0]] - c).dot((s.points[f[1]] - c).cross(s.points[f[2]] - c)) / 6.0;
+  });
+}
+
+double surface_area(const TriSurface& s) {
+  return deterministic_sum(s.tris.size(), 0.0, [&](std::size_t t) {
+    const Tri& f = s.tris[t];
+    return triangle_area_vector(s.points[f[0]], s.points[f[1]], s.points[f[2]]).norm();
   });
 }
 

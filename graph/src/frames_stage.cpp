@@ -11,10 +11,11 @@ FrameStage run_frame_stage(const std::filesystem::path& input, const FrameStageO
   FrameStage s;
   TetInputOptions in = options.input;
   if (in.surface_max_default_edge <= 0 && options.size > 0) in.surface_max_default_edge = options.size;  // as the pipeline
+  if (!options.size_field.empty()) in.surface_default_size_tets = 0;
   s.input = load_tet_input(input, in);
   const auto t0 = std::chrono::steady_clock::now();
   kernels::FrameFieldParams params;
-  params.size = options.size;
+  params.size = options.size > 0 ? options.size : s.input.default_size.size;
   if (!options.size_field.empty()) params.vertex_size = evaluate_size_field(options.size_field, s.input.mesh);
   s.field = kernels::compute_frame_field(s.input.mesh, s.input.adjacency, params);
   s.seconds_frame_field = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

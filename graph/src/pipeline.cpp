@@ -158,6 +158,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
       // A surface tetrahedralized at the hex size asked for, where its own default is coarser
       // (on tets several times the hex size, PGP cannot carry the periods: 2% hexes).
       if (in.surface_max_default_edge <= 0 && options.size > 0) in.surface_max_default_edge = options.size;
+      if (!options.size_field.empty()) in.surface_default_size_tets = 0;  // the field gives the sizes
       // A surface's tets within --max-memory, refused before TetGen builds them (a fine --size
       // on a coarse part: 9 M tets took 50 s and 1.7 GB before the check after the stage).
       if (options.max_memory_bytes > 0) {
@@ -198,7 +199,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
   flow::function_node<InputMsg, FramesMsg> frames(g, serial, [&](InputMsg) {
     run.timed(Stage::FrameField, [&] {
       kernels::FrameFieldParams p;
-      p.size = options.size;
+      p.size = options.size > 0 ? options.size : out.input.default_size.size;  // 0: the mean edge of T
       if (!options.size_field.empty()) p.vertex_size = evaluate_size_field(options.size_field, out.input.mesh, out.input.file_vertex);
       out.field = kernels::compute_frame_field(out.input.mesh, run.adjacency, p);
       double sum = 0;

@@ -75,6 +75,10 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     kernels::TetrahedralizeParams params;
     params.target_edge = options.surface_target_edge;
     params.max_default_edge = options.surface_max_default_edge;
+    if (options.surface_default_size_tets > 0 && params.target_edge <= 0 && params.max_default_edge <= 0) {
+      in.default_size = coarse_surface_default_size(surface, options.surface_default_size_tets);
+      params.max_default_edge = in.default_size.size;
+    }
     params.max_tets = options.surface_max_tets;
     params.radius_edge_ratio = options.surface_quality;
     kernels::TetrahedralizeResult r;
@@ -94,6 +98,7 @@ TetInput load_tet_input(const std::filesystem::path& path, const TetInputOptions
     in.tetgen_switches = r.switches;
     in.quality_dropped = r.quality_dropped;
     in.tetgen_retry_reason = r.retry_reason;
+    in.split_surface = r.split_surface;
   } else {
     const HexDomMesh m = io::read_volume(path).mesh;
     if (m.num_cells() != m.tets.size())

@@ -4,6 +4,7 @@ hexflow_add_test(test_apps
   test_check_cli.cpp
   test_hostile_inputs.cpp
   test_tet_input.cpp
+  test_default_size.cpp
 )
 target_link_libraries(test_apps PRIVATE hexflow_cli nlohmann_json::nlohmann_json)
 

@@ -11,6 +11,7 @@
 #include "hexflow/datasets/catalog.h"
 #include "hexflow/engine/hexdom_mesh.h"
 #include "hexflow/engine/io/mesh_io.h"
+#include "support/box_surface.h"
 #include "support/cad_cylinder.h"
 #include "support/cli_run.h"
 #include "hexflow/graph/pipeline.h"
@@ -223,6 +224,32 @@ TEST_F(MeshCli, CoarseSurfaceIsTetrahedralizedAtTheHexSize) {
   EXPECT_GT(j["output"]["hnbr"].get<double>(), 45.0);
   EXPECT_GT(j["output"]["hvol"].get<double>(), 78.0);
   EXPECT_TRUE(j["ok"].get<bool>());
+}
+
+// CAD exports at their defaults: a 12-triangle box gets half its volume / area (2 x 1 x 1: 0.1),
+// exactly 20 x 10 x 10 hexes; the fan-capped cylinder (average edge 1.6 against a radius of 1,
+// refused by the check at that size) meshes; the summary says which size it took and why.
+TEST_F(MeshCli, CadSurfacesMeshAtTheirDefaults) {
+  const std::string box = path("box12.off");
+  io::write_off(box, test::box_surface(Vec3(0, 0, 0), Vec3(2, 1, 1)), {});
+  const CliRun rb = hexflow_cli({"mesh", box, "-o", path("box12.mesh"), "--report", path("box12.json")});
+  ASSERT_EQ(rb.code, 0) << rb.err;
+  EXPECT_NE(rb.out.find("note: size 0.1 by default"), std::string::npos) << rb.out;
+  const HexDomMesh m = io::read_medit(path("box12.mesh")).mesh;
+  EXPECT_EQ(m.hexes.size(), 2000u);
+  EXPECT_EQ(m.num_cells(), 2000u);
+  const auto jb = nlohmann::json::parse(test::read_file(path("box12.json")));
+  EXPECT_DOUBLE_EQ(jb["input"]["coarse_surface_default_size"]["size"].get<double>(), 0.1);
+  EXPECT_EQ(jb["options"]["size"], "default");
+
+  const std::string cyl = path("cyl.off");
+  io::write_off(cyl, test::cad_cylinder(24, 1, 3), {});
+  const CliRun rc = hexflow_cli({"mesh", cyl, "-o", path("cyl.mesh"), "--quiet", "--report", path("cyl.json")});
+  ASSERT_EQ(rc.code, 0) << rc.err;
+  const auto jc = nlohmann::json::parse(test::read_file(path("cyl.json")));
+  EXPECT_NEAR(jc["input"]["coarse_surface_default_size"]["size"].get<double>(), 0.186, 0.001);
+  EXPECT_GT(jc["output"]["hnbr"].get<double>(), 55.0);  // 70.7 (with TetGen's own splits: 34)
+  EXPECT_GT(jc["output"]["hexahedra"].get<int>(), 1000);
 }
 
 TEST_F(MeshCli, ErrorsAreOneLine) {

@@ -8,6 +8,7 @@ hexflow_add_test(test_engine
   test_self_intersection.cpp
   test_aabb_tree.cpp
   test_surface_flips.cpp
+  test_surface_split.cpp
   test_surface_shells.cpp
   test_io_roundtrip.cpp
   test_io_errors.cpp

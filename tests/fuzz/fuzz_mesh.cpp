@@ -19,6 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // A surface is tetrahedralized at its own mean edge; a mutated size stays bounded by the
   // per-tet extraction cap, and the memory guard stops what would not be tiny.
   options.max_memory_bytes = std::size_t{2} << 30;
+  // A coarse surface's default size within a tiny run (the CLI's budget is a million tets).
+  options.input.surface_default_size_tets = 2e4;
   fuzz::run_expecting_clean([&] {
     const graph::PipelineResult r = graph::run_pipeline(input, options);
     fuzz::require(r.check.ok(), "run_pipeline returned a mesh that fails its check");

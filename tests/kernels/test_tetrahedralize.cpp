@@ -39,8 +39,8 @@ TEST(Tetrahedralize, CatalogPrimitivesKeepTheirExactVolume) {
 
 // On a CAD cylinder's long thin triangles TetGen's quality refinement left boundaries that the
 // pipeline refuses (zero-area triangles from rounded midpoints of long edges; at other sizes,
-// boundary triangles touching): at every size the mesh returned has a valid boundary (the run
-// repeated at other volume bounds, at worst without the quality switch) and the exact volume.
+// boundary triangles touching): at every size the mesh returned has a valid boundary (the
+// surface split down to the target first, or the run repeated) and the exact volume.
 TEST(Tetrahedralize, LongThinTrianglesGiveAValidBoundary) {
   const TriSurface cyl = test::cad_cylinder(24, 1, 3);
   TriSurface huge = cyl;  // the same scaled by 1e4: other midpoints (review)
@@ -52,7 +52,7 @@ TEST(Tetrahedralize, LongThinTrianglesGiveAValidBoundary) {
   std::vector<Case> cases;
   for (double h : {0.35, 0.3, 0.15}) cases.push_back({&cyl, h, 1.414});  // 0.3: a smaller bound; 0.35, 0.15: no q
   cases.push_back({&cyl, 0.2, 0});  // no quality refinement asked for
-  cases.push_back({&huge, 2500, 1.414});  // only the input's triangles kept give a valid boundary
+  cases.push_back({&huge, 2500, 1.414});  // TetGen's own splits gave no valid boundary at any bound
   for (const Case& c : cases) {
     kernels::TetrahedralizeParams p;
     p.target_edge = c.h;
@@ -67,8 +67,35 @@ TEST(Tetrahedralize, LongThinTrianglesGiveAValidBoundary) {
     EXPECT_EQ(r.quality_dropped, c.quality > 0 && r.switches.find('q') == std::string::npos) << what;
     if (r.retry_reason.empty()) {  // the first run kept: quality as asked, the surface split
       EXPECT_EQ(r.switches.find('q') != std::string::npos, c.quality > 0) << what;
-      EXPECT_EQ(r.switches.find('Y'), std::string::npos) << what;
+      // Kept as it is (Y) only where it was split down to the target first.
+      EXPECT_EQ(r.switches.find('Y') != std::string::npos, r.split_surface) << what;
     }
+  }
+}
+
+// A surface far coarser than the target is split down to it and kept as it is (Y), with the
+// quality switch: TetGen's own splits of its long edges gave refused boundaries at every bound
+// (h = 0.186: only the input's triangles kept, 92 tets) or ran away (a needle).
+TEST(Tetrahedralize, CoarseSurfaceIsSplitDownToTheTarget) {
+  const TriSurface cyl = test::cad_cylinder(24, 1, 3);
+  for (double h : {0.186, 0.25}) {
+    kernels::TetrahedralizeParams p;
+    p.target_edge = h;
+    const auto r = kernels::tetrahedralize_surface(cyl, p);
+    const std::string what = "h = " + std::to_string(h) + ", " + r.switches;
+    expect_valid_solid_mesh(cyl, r, 1e-12, what);
+    EXPECT_TRUE(r.split_surface) << what;
+    EXPECT_TRUE(r.retry_reason.empty()) << what;
+    EXPECT_NE(r.switches.find('q'), std::string::npos) << what;
+    EXPECT_NE(r.switches.find('Y'), std::string::npos) << what;
+    // About one tet per regular tet of the target edge and more (the bound is an upper one).
+    EXPECT_GT(double(r.mesh.tets.size()), enclosed_volume(cyl) / (std::pow(h, 3) / (6 * std::sqrt(2.0)))) << what;
+    // The boundary is the split surface: no edge above 1.3 x the target.
+    const TriSurface b = extract_boundary(r.mesh, build_tet_adjacency(r.mesh)).surface;
+    double longest = 0;
+    for (const Tri& t : b.tris)
+      for (int k = 0; k < 3; ++k) longest = std::max(longest, (b.points[t[k]] - b.points[t[(k + 1) % 3]]).norm());
+    EXPECT_LE(longest, 1.3 * h) << what;
   }
 }
 

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/self_intersection.h"
 #include "hexflow/engine/surface_mesh.h"
 #include "hexflow/engine/surface_shells.h"
+#include "hexflow/engine/surface_split.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "tetgen_adapter.h"
 
@@ -83,10 +85,35 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
                         std::to_string(static_cast<long long>(estimate)) + " tets, more than the budget of " +
                         std::to_string(static_cast<long long>(params.max_tets)));
 
+  // TetGen splits long input edges at rounded midpoints off the line, which left zero-area or
+  // touching boundary triangles (a 24-gon cylinder with fan caps, 92 triangles, at sizes
+  // 0.15-0.35, and scaled by 1e4): where its mesh is refused, the input split down to the target
+  // (split_long_edges, the same solid) is given to it to keep as it is (Y).
+  const double target = result.target_edge;  // result.target_edge becomes the kept run's
+  std::optional<TriSurface> split;
+  bool split_tried = false;
+  auto split_surface = [&]() -> const TriSurface* {
+    if (!split_tried) {
+      split_tried = true;
+      const double regular_tets = check.signed_volume / regular;
+      // Edges end at 0.65-1.3 x the target, about the target on average: at 1 x (0.5-1) TetGen
+      // graded the tets near the finer boundary (the shared cylinder: 100 k tets against 54 k).
+      // Its triangles: ~4.6 per target^2 of area, ~3 per h^2 at 1.3 x; twice that bounds the work.
+      const double triangles = 10 * check.area / (target * target) + 2 * regular_tets + 1e5;
+      split = split_long_edges(surface, 1.3 * target, static_cast<std::size_t>(std::min(triangles, 4e8)));
+      if (split && split->tris.size() == surface.tris.size()) split.reset();  // no edge was long
+      // Rounded midpoints could in principle fold a triangle onto a neighbour: checked as the input was.
+      if (split && (!check_surface(*split).is_closed_solid_boundary() || find_self_intersections(*split).count))
+        split.reset();
+    }
+    return split ? &*split : nullptr;
+  };
+
   // p: PLC input; q: radius-edge bound; a: volume bound of a regular tet of the target edge
   // (h^3 / (6 sqrt 2)); M: never merge nearly coplanar facets (that would move the boundary);
   // Y: no Steiner points on the surface; Q: quiet.
   struct Attempt {
+    const TriSurface* input;
     double edge;        // the target edge
     double bound;       // x the volume of its regular tet
     bool quality;       // the radius-edge refinement
@@ -105,41 +132,57 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
     result.steiner_cap = 0;
     if (at.quality) {
       // TetGen reads the number as an int.
-      result.steiner_cap = std::min<std::size_t>(static_cast<std::size_t>(5 * check.signed_volume / volume_bound) + 40 * surface.points.size() + 1000,
+      result.steiner_cap = std::min<std::size_t>(static_cast<std::size_t>(5 * check.signed_volume / volume_bound) + 40 * at.input->points.size() + 1000,
                                                  std::numeric_limits<int>::max());
       sw += "S" + std::to_string(result.steiner_cap);
     }
     if (at.keep_surface) sw += "Y";
     return sw + "MQ";
   };
-  // TetGen splits long input edges at rounded midpoints (the quality refinement, and the volume
-  // bound's refinement too); a midpoint off the line can leave a tet on the surface whose
-  // boundary face is its two neighbours on the edge and itself: a valid TetGen mesh (its exact
-  // predicates see a sliver), but a boundary triangle of zero area to every later stage, or
-  // boundary triangles that touch (a 24-gon cylinder with fan caps, 92 triangles, at sizes
-  // 0.15-0.35, and scaled by 1e4). Other volume bounds change which edges are split. So the
-  // boundary is checked as the pipeline will check it and the run repeated where it fails: with
-  // the quality switch at 1, 0.9, 0.8 of the bound, then without it at 1 and 0.9; a capped
-  // default then the same at the surface's average edge (what the cap replaced); at last the
-  // input's triangles kept as the boundary (Y: valid, the input passed these checks, but long
-  // triangles then stay unrefined and so do the tets at them).
+  // TetGen's boundary is checked as the pipeline will check it and the run repeated where it
+  // fails: with the quality switch on the input; then on the input split down to the target with
+  // the split kept as it is (Y: TetGen adds no point on it); the quality switch on the input at
+  // 0.9 and 0.8 of the bound (other bounds change which edges it splits); without the quality
+  // switch at 1 and 0.9; the split kept without it. Where the input had no edge to split, a
+  // capped default tries the surface's average edge (what the cap replaced). At last the input's
+  // triangles are kept (Y: valid, the input passed these checks, but long triangles then stay
+  // unrefined and so do the tets at them).
   const bool quality = params.radius_edge_ratio > 0;
   std::vector<Attempt> attempts;
-  std::vector<double> edges = {result.target_edge};
-  if (uncapped > result.target_edge) edges.push_back(uncapped);
-  for (double edge : edges) {
-    if (quality)
-      for (double b : {1.0, 0.9, 0.8}) attempts.push_back({edge, b, true, !params.split_boundary});
-    if (params.split_boundary)
-      for (double b : {1.0, 0.9}) attempts.push_back({edge, b, false, false});
-  }
-  attempts.push_back({result.target_edge, 1.0, false, true});
+  attempts.reserve(16);  // the longest chain has 11 (and GCC 12 warns wrongly on its growth)
+  // A surface much coarser than the target (a CAD export, a --size far below its edges) starts
+  // on its split: TetGen refining its long edges itself can also run away (a needle 1.5e6 long
+  // at a target of 11: minutes in its segment repair, past its Steiner cap).
+  const bool coarse = params.split_boundary && average_edge_length(surface) > 1.5 * target && split_surface();
+  if (quality) attempts.push_back({coarse ? split_surface() : &surface, target, 1.0, true, coarse || !params.split_boundary});
+  const std::size_t first_runs = attempts.size();  // then the rest, the split surface asked for
+  bool chain_built = false;
   std::string first_problem;
   for (std::size_t k = 0;; ++k) {
-    const Attempt& at = attempts[k];
+    if (k == first_runs) {
+      // The rest of the chain, built only once the first run failed (the split costs time).
+      chain_built = true;
+      const TriSurface* split_input = params.split_boundary ? split_surface() : nullptr;
+      if (quality && split_input && !coarse) attempts.push_back({split_input, target, 1.0, true, true});
+      if (quality)
+        for (double b : {0.9, 0.8}) attempts.push_back({&surface, target, b, true, !params.split_boundary});
+      if (params.split_boundary) {
+        for (double b : {1.0, 0.9}) attempts.push_back({&surface, target, b, false, false});
+        if (split_input) {
+          attempts.push_back({split_input, target, 1.0, false, true});
+        } else if (uncapped > target) {
+          if (quality)
+            for (double b : {1.0, 0.9, 0.8}) attempts.push_back({&surface, uncapped, b, true, false});
+          for (double b : {1.0, 0.9}) attempts.push_back({&surface, uncapped, b, false, false});
+        }
+      }
+      attempts.push_back({&surface, target, 1.0, false, true});
+    }
+    const Attempt at = attempts[k];
     const std::string sw = switches(at);
-    detail::TetgenRun run = detail::run_tetgen_plc(surface.points, surface.tris, sw, shells.cavity_points);
+    detail::TetgenRun run = detail::run_tetgen_plc(at.input->points, at.input->tris, sw, shells.cavity_points);
     result.switches = sw;
+    result.split_surface = at.input != &surface;
     result.target_edge = at.edge * std::cbrt(at.bound);  // the edge of the volume bound used
     result.quality_dropped = quality && !at.quality;
     result.input_vertices = surface.points.size();
@@ -157,7 +200,7 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
     if (problem.empty()) break;
     if (first_problem.empty()) first_problem = problem;
     result.retry_reason = first_problem;
-    if (k + 1 == attempts.size())
+    if (chain_built && k + 1 == attempts.size())
       throw GeometryError("TetGen's mesh of the surface has an invalid boundary even with the input's triangles kept: " + problem);
   }
   return result;

@@ -77,4 +77,7 @@ double average_edge_length(const TriSurface& surface);
 /// for a closed surface the apex does not matter).
 double enclosed_volume(const TriSurface& surface);
 
+/// Total area of the triangles (deterministic sum).
+double surface_area(const TriSurface& surface);
+
 }  // namespace hexflow

@@ -39,7 +39,9 @@ const char* stage_name(Stage s);
 
 struct PipelineOptions {
   TetInputOptions input;
-  double size = 0;         ///< target hex edge; <= 0: the average input edge length
+  /// Target hex edge; <= 0: the mean edge of the input tets, or a coarse surface's default
+  /// (TetInput::default_size, TetInputOptions::surface_default_size_tets).
+  double size = 0;
   std::string size_field;  ///< 'linear:x|y|z:H0:H1' or a file (overrides size)
   PointSetOptions pointset;
   double epsilon = 0.2;    ///< Hausdorff target, x the mean target size

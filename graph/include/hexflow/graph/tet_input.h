@@ -6,6 +6,7 @@
 
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/engine/tet_mesh.h"
+#include "hexflow/graph/default_size.h"
 
 namespace hexflow::graph {
 
@@ -18,6 +19,10 @@ struct TetInputOptions {
   /// For surface inputs: refuse (ResourceError) before TetGen when it would make more tets than
   /// this (0 = no budget); the pipeline's --max-memory.
   double surface_max_tets = 0;
+  /// For surface inputs without a target edge or a cap: > 0 applies the default size of a coarse
+  /// surface (coarse_surface_default_size, this its tet budget) as the cap and returns it as
+  /// TetInput::default_size, the pipeline's hex size where none is given; 0: the average edge.
+  double surface_default_size_tets = kCoarseSurfaceDefaultTets;
   /// Renumber the mesh along a Morton curve (engine/spatial_order.h): for callers whose output
   /// names no input vertex or tet (the pipeline), where it makes every later stage's neighbour
   /// reads cache-friendly. Errors still name the file's vertices and tets.
@@ -30,6 +35,8 @@ struct TetInput {
   bool from_surface = false;     ///< the input was a surface, tetrahedralized here
   std::size_t surface_triangles = 0;
   double target_edge = 0;        ///< TetGen's target edge (surface inputs)
+  /// A coarse surface's default hex size (size 0: none applied, see TetInputOptions).
+  SurfaceDefaultSize default_size;
   std::size_t steiner_points = 0;
   std::size_t steiner_cap = 0;  ///< TetGen's bound on them (0: none); reached: refinement cut short
   std::string tetgen_switches;  ///< the switches of TetGen's accepted run (surface inputs)
@@ -37,6 +44,7 @@ struct TetInput {
   /// zero-area face (kernels/tetgen/tetrahedralize.h).
   bool quality_dropped = false;
   std::string tetgen_retry_reason;  ///< why TetGen was rerun (empty: its first mesh was kept)
+  bool split_surface = false;     ///< TetGen ran on the surface split down to its target, kept as it is
   std::size_t flipped_tets = 0;  ///< tets of a negatively oriented mesh that were reoriented
   TetAdjacency adjacency;        ///< of mesh, built by the validation (no stage builds it again)
   double seconds = 0;            ///< wall time of reading + tetrahedralizing

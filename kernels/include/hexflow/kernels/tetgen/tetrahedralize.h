@@ -29,7 +29,7 @@ struct TetrahedralizeResult {
   TetMesh mesh;                      ///< positively oriented tets
   double target_edge = 0;            ///< the edge of the volume bound of the run kept
   std::size_t input_vertices = 0;
-  std::size_t steiner_points = 0;    ///< vertices TetGen added
+  std::size_t steiner_points = 0;    ///< vertices added (by TetGen, and by the split surface)
   /// The bound on steiner_points passed to TetGen (its -S switch; 0: none, without quality
   /// refinement). Reaching it means the quality refinement was cut short (see tetrahedralize.cpp).
   std::size_t steiner_cap = 0;
@@ -39,6 +39,9 @@ struct TetrahedralizeResult {
   /// triangles where TetGen split long input edges (see tetrahedralize.cpp). The mesh kept has
   /// no radius-edge bound.
   bool quality_dropped = false;
+  /// TetGen ran on the surface split down to the target edge (split_long_edges: the input was
+  /// coarser than it), not on the input's triangles.
+  bool split_surface = false;
   /// Why TetGen was rerun (the first refused boundary's problem); empty if its first run was kept.
   std::string retry_reason;
 };
