@@ -38,7 +38,7 @@ int tetrahedralize(const TetrahedralizeArgs& a, Streams io) {
   io.out << coarse_surface_size_note(t);
   if (t.split_surface)
     io.out << fmt::format("note: the surface was split down to the target edge (longest edges halved, flips within "
-                          "its planes) and kept as it is: its long triangles would leave TetGen's boundary invalid\n");
+                          "its planes) and kept as it is (TetGen's own splits of long edges can leave an invalid boundary)\n");
   if (t.steiner_cap && t.steiner_points >= t.steiner_cap)
     io.out << fmt::format("note: TetGen's quality refinement stopped at its cap of {} Steiner points (small angles "
                           "in the surface); some tets may exceed the radius-edge bound {}\n",
