@@ -100,8 +100,8 @@ Action add_check_command(CLI::App& app, CommonOptions& common, Streams io) {
       ->check(number_in(1e-6, 10.0))
       ->each([a](const std::string&) { a->enforce_distance = true; });
   cmd->add_option("--size", a->size,
-                  "With --ref: the size epsilon multiplies (default: the reference's average edge length, hexflow "
-                  "mesh's default size for a tet-mesh input)")
+                  "With --ref: the size epsilon multiplies (default: hexflow mesh's default size for the "
+                  "reference: its average edge length, a CAD export's half volume / area)")
       ->check(positive_number());
   cmd->add_option("--report", a->report, "Write the counts and violations as JSON");
   cmd->add_flag("--force", a->force, "Overwrite the report if it exists");

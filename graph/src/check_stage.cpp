@@ -7,6 +7,7 @@
 #include "hexflow/engine/hexdom_boundary.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/surface_mesh.h"
+#include "hexflow/graph/default_size.h"
 
 namespace hexflow::graph {
 
@@ -20,6 +21,8 @@ Reference read_reference(const std::filesystem::path& path) {
                                            "no volume to compare with");
     ref.volume = c.signed_volume;
     ref.average_edge = hexflow::average_edge_length(ref.boundary);
+    const double coarse = coarse_surface_default_size(ref.boundary).size;
+    ref.default_size = coarse > 0 ? coarse : ref.average_edge;
     return ref;
   }
   const io::VolumeFile f = io::read_volume(path);
@@ -27,6 +30,7 @@ Reference read_reference(const std::filesystem::path& path) {
   ref.volume = census_cell_volumes(f.mesh).total_volume;
   ref.boundary = hexdom_boundary_surface(f.mesh);
   ref.average_edge = hexflow::average_edge_length(f.mesh);
+  ref.default_size = ref.average_edge;
   return ref;
 }
 
@@ -49,7 +53,7 @@ CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& 
   if (!options.reference.empty()) {
     const Reference ref = read_reference(options.reference);
     p.reference_volume = run.reference_volume = ref.volume;
-    const double h = options.size > 0 ? options.size : ref.average_edge;
+    const double h = options.size > 0 ? options.size : ref.default_size;
     run.max_distance = options.epsilon * h;
     if (!(run.max_distance > 0) || !std::isfinite(run.max_distance))
       throw InputError(options.reference.string(), {}, "no positive distance bound from epsilon x size");

@@ -241,6 +241,11 @@ TEST_F(MeshCli, CadSurfacesMeshAtTheirDefaults) {
   const auto jb = nlohmann::json::parse(test::read_file(path("box12.json")));
   EXPECT_DOUBLE_EQ(jb["input"]["coarse_surface_default_size"]["size"].get<double>(), 0.1);
   EXPECT_EQ(jb["options"]["size"], "default");
+  // `hexflow check --ref` bounds the distance by the same default: 0.2 x 0.1 (not x 1.14).
+  const CliRun rk = hexflow_cli({"check", path("box12.mesh"), "--ref", box, "--report", path("box12_check.json")});
+  ASSERT_EQ(rk.code, 0) << rk.err;
+  const auto jk = nlohmann::json::parse(test::read_file(path("box12_check.json")));
+  EXPECT_NEAR(jk["boundary_distance"]["bound"].get<double>(), 0.02, 1e-12);
 
   const std::string cyl = path("cyl.off");
   io::write_off(cyl, test::cad_cylinder(24, 1, 3), {});

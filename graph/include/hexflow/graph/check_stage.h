@@ -42,12 +42,14 @@ struct CheckRun {
 CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& options);
 
 /// A reference input: its volume (the sum of a tet mesh's cells, or the volume a closed,
-/// consistently oriented surface encloses), its boundary surface and its average edge length.
+/// consistently oriented surface encloses), its boundary surface, its average edge length and the
+/// size `hexflow mesh` takes for it by default (a CAD export's: coarse_surface_default_size).
 /// Throws InputError naming the file otherwise.
 struct Reference {
   double volume = 0;
   TriSurface boundary;
   double average_edge = 0;
+  double default_size = 0;
 };
 Reference read_reference(const std::filesystem::path& path);
 
