@@ -42,21 +42,32 @@ void expect_same_solid(const TriSurface& in, const TriSurface& out, const std::s
   for (std::size_t v = 0; v < in.points.size(); ++v) EXPECT_EQ(out.points[v], in.points[v]) << what;
 }
 
+// The surface split at h, checked to bound the same solid with no edge above h; its shape.
+struct Checked {
+  Shape shape;
+  std::size_t triangles = 0;
+};
+Checked split_checked(const TriSurface& in, double h, const std::string& what) {
+  const auto s = split_long_edges(in, h, 1'000'000);
+  EXPECT_TRUE(s) << what;
+  if (!s) return {};
+  expect_same_solid(in, *s, what);
+  const Checked c{shape_of(*s), s->tris.size()};
+  EXPECT_LE(c.shape.max_edge, h) << what;
+  return c;
+}
+
 // A 12-triangle box: its faces are planes, so the flips give a planar Delaunay mesh of each.
 TEST(SurfaceSplit, BoxFacesComeOutAtTheTargetEdge) {
   const TriSurface box = test::box_surface(Vec3(0, 0, 0), Vec3(2, 1, 1));
   for (double h : {0.5, 0.3, 0.1}) {
-    const auto s = split_long_edges(box, h, 1'000'000);
-    ASSERT_TRUE(s) << h;
     const std::string what = "h = " + std::to_string(h);
-    expect_same_solid(box, *s, what);
-    const Shape sh = shape_of(*s);
-    EXPECT_LE(sh.max_edge, h) << what;
-    EXPECT_GE(sh.min_angle_deg, 25.0) << what;
+    const Checked c = split_checked(box, h, what);
+    EXPECT_GE(c.shape.min_angle_deg, 25.0) << what;
     // Area / (equilateral triangles of edge h/2 .. h): the count is of the right order.
     const double eq = std::sqrt(3.0) / 4 * h * h;
-    EXPECT_GE(double(s->tris.size()), surface_area(box) / eq) << what;
-    EXPECT_LE(double(s->tris.size()), 4 * 4 * surface_area(box) / eq) << what;
+    EXPECT_GE(double(c.triangles), surface_area(box) / eq) << what;
+    EXPECT_LE(double(c.triangles), 4 * 4 * surface_area(box) / eq) << what;
   }
 }
 
@@ -66,14 +77,10 @@ TEST(SurfaceSplit, LongThinStripsBecomeWellShapedTriangles) {
   const TriSurface cyl = test::cad_cylinder(24, 1, 3);
   ASSERT_LT(shape_of(cyl).min_angle_deg, 5.0);
   for (double h : {0.4, 0.24, 0.186}) {
-    const auto s = split_long_edges(cyl, h, 1'000'000);
-    ASSERT_TRUE(s) << h;
     const std::string what = "h = " + std::to_string(h);
-    expect_same_solid(cyl, *s, what);
-    const Shape sh = shape_of(*s);
-    EXPECT_LE(sh.max_edge, h) << what;
-    EXPECT_GE(sh.min_angle_deg, 9.0) << what;  // twice the input's; 19 at 0.24 x 1.3
-    EXPECT_GE(sh.min_edge, 0.1 * h) << what;
+    const Checked c = split_checked(cyl, h, what);
+    EXPECT_GE(c.shape.min_angle_deg, 9.0) << what;  // twice the input's; 19 at 0.24 x 1.3
+    EXPECT_GE(c.shape.min_edge, 0.1 * h) << what;
   }
 }
 
