@@ -97,6 +97,15 @@ TEST(Tetrahedralize, CoarseSurfaceIsSplitDownToTheTarget) {
       for (int k = 0; k < 3; ++k) longest = std::max(longest, (b.points[t[k]] - b.points[t[(k + 1) % 3]]).norm());
     EXPECT_LE(longest, 1.3 * h) << what;
   }
+  // Without the quality switch too: the split kept, at the first run.
+  kernels::TetrahedralizeParams p;
+  p.target_edge = 0.2;
+  p.radius_edge_ratio = 0;
+  const auto r = kernels::tetrahedralize_surface(cyl, p);
+  expect_valid_solid_mesh(cyl, r, 1e-12, r.switches);
+  EXPECT_TRUE(r.split_surface && r.retry_reason.empty()) << r.switches;
+  EXPECT_EQ(r.switches.find('q'), std::string::npos) << r.switches;
+  EXPECT_NE(r.switches.find('Y'), std::string::npos) << r.switches;
 }
 
 // A budget of tets is refused before TetGen runs, as a resource error.

@@ -154,7 +154,8 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   // on its split: TetGen refining its long edges itself can also run away (a needle 1.5e6 long
   // at a target of 11: minutes in its segment repair, past its Steiner cap).
   const bool coarse = params.split_boundary && average_edge_length(surface) > 1.5 * target && split_surface();
-  if (quality) attempts.push_back({coarse ? split_surface() : &surface, target, 1.0, true, coarse || !params.split_boundary});
+  if (coarse) attempts.push_back({split_surface(), target, 1.0, quality, true});
+  else if (quality) attempts.push_back({&surface, target, 1.0, true, !params.split_boundary});
   const std::size_t first_runs = attempts.size();  // then the rest, the split surface asked for
   bool chain_built = false;
   std::string first_problem;
@@ -169,7 +170,7 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
       if (params.split_boundary) {
         for (double b : {1.0, 0.9}) attempts.push_back({&surface, target, b, false, false});
         if (split_input) {
-          attempts.push_back({split_input, target, 1.0, false, true});
+          if (quality || !coarse) attempts.push_back({split_input, target, 1.0, false, true});  // else the first
         } else if (uncapped > target) {
           if (quality)
             for (double b : {1.0, 0.9, 0.8}) attempts.push_back({&surface, uncapped, b, true, false});
