@@ -64,11 +64,12 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   if (!shells.problem.empty()) throw GeometryError(shells.problem);
 
   TetrahedralizeResult result;
+  const double average = average_edge_length(surface);
   double uncapped = 0;  // the default before its cap (0: an explicit target)
   if (params.target_edge > 0) {
     result.target_edge = params.target_edge;
   } else {
-    uncapped = average_edge_length(surface);
+    uncapped = average;
     result.target_edge = params.max_default_edge > 0 ? std::min(uncapped, params.max_default_edge) : uncapped;
   }
   if (!std::isfinite(result.target_edge) || result.target_edge <= 0)
@@ -96,7 +97,7 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
     if (!split_tried) {
       split_tried = true;
       const double regular_tets = check.signed_volume / regular;
-      // Edges end at 0.65-1.3 x the target, about the target on average: at 1 x (0.5-1) TetGen
+      // Split edges end at 0.65-1.3 x the target, about the target on average: at 1 x (0.5-1) TetGen
       // graded the tets near the finer boundary (the shared cylinder: 100 k tets against 54 k).
       // Its triangles: ~4.6 per target^2 of area, ~3 per h^2 at 1.3 x; twice that bounds the work.
       const double triangles = 10 * check.area / (target * target) + 2 * regular_tets + 1e5;
@@ -153,7 +154,7 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
   // A surface much coarser than the target (a CAD export, a --size far below its edges) starts
   // on its split: TetGen refining its long edges itself can also run away (a needle 1.5e6 long
   // at a target of 11: minutes in its segment repair, past its Steiner cap).
-  const bool coarse = params.split_boundary && average_edge_length(surface) > 1.5 * target && split_surface();
+  const bool coarse = params.split_boundary && average > 1.5 * target && split_surface();
   if (coarse) attempts.push_back({split_surface(), target, 1.0, quality, true});
   else if (quality) attempts.push_back({&surface, target, 1.0, true, !params.split_boundary});
   const std::size_t first_runs = attempts.size();  // then the rest, the split surface asked for

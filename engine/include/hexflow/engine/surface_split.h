@@ -10,8 +10,9 @@ namespace hexflow {
 /// Splits the surface's longest edge above `max_edge` at its midpoint, then flips edges around
 /// the new vertex to the Delaunay triangulation of its plane wherever two triangles lie in one
 /// plane (within an input triangle, across coplanar ones; never across a crease), until no edge
-/// is above max_edge: edges end at 0.5-1 x max_edge. The solid stays the same up to the
-/// midpoints' rounding (new vertices lie on the old edges, flips stay within a plane). A CAD
+/// is above max_edge: the split edges end at 0.5-1 x max_edge (flips and edges never split can
+/// be shorter). The solid stays the same up to the midpoints' rounding (new vertices lie on the
+/// old edges, flips stay within a plane). A CAD
 /// export's long thin triangles (a 24-gon cylinder's 3 x 0.26 strips: 5 degrees) come out with
 /// angles of 19 degrees and more, so that TetGen can keep the surface as it is (its own splits of
 /// long edges, at rounded midpoints, left touching boundary triangles: kernels/tetgen).

@@ -8,7 +8,7 @@ namespace hexflow::graph {
 /// (a 2 x 1 x 1 box of 12 triangles at edges 0.083 and 0.17: 4.2 and 4.4; refinement grading
 /// near the surface adds to it).
 inline constexpr double kTetsPerRegularTet = 4.3;
-/// Tets along the boundary per h^2 of its area at edge h: its split's triangles (edges 0.65-1.3 h,
+/// Tets along the boundary per h^2 of its area at edge h: its split's triangles (edges mostly 0.65-1.3 h,
 /// ~4.6 per h^2) with a tet or so each; what a thin part's tets are made of.
 inline constexpr double kBoundaryTetsPerArea = 5;
 /// The tets the default size of a coarse surface may ask for (about 15 s and 1 GB here).
