@@ -24,6 +24,7 @@ hexflow_set_warnings(bm_frame_field)
 
 add_executable(bm_remesh micro/bm_remesh.cpp)
 target_link_libraries(bm_remesh PRIVATE hexflow::kernels hexflow::datasets hexflow_bm_main)
+target_include_directories(bm_remesh PRIVATE ${PROJECT_SOURCE_DIR}/kernels/src)  # the slab Delaunay (detail)
 hexflow_set_warnings(bm_remesh)
 
 add_executable(bm_datasets micro/bm_datasets.cpp)

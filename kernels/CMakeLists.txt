@@ -8,6 +8,7 @@ add_library(hexflow_kernels
   ${HEXFLOW_REMESH_SOURCES}
   src/tetgen/tetgen_adapter.cpp
   src/tetgen/tetgen_assert.cpp
+  src/tetgen/tetgen_exactinit.cpp
   src/tetgen/tetrahedralize.cpp
   src/sparse/csr_assembly.cpp
   src/sparse/pcg.cpp
@@ -34,3 +35,6 @@ hexflow_pch(hexflow_kernels <Eigen/Dense> <tbb/parallel_for.h> <tbb/parallel_red
 # Replaces glibc's __assert_fail (see the file): it must not see glibc's declaration.
 set_source_files_properties(src/tetgen/tetgen_assert.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON
                             SKIP_UNITY_BUILD_INCLUSION ON)
+# Replaces TetGen's exactinit (see the file): kept out of the unity build, which would put
+# tetgen.h's declaration of it and the definition in one translation unit with other code.
+set_source_files_properties(src/tetgen/tetgen_exactinit.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

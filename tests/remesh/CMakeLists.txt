@@ -4,6 +4,7 @@ hexflow_add_test(test_remesh
   test_remesh_boundary.cpp
   test_constrained_delaunay.cpp
   test_refinement_distances.cpp
+  test_slab_delaunay.cpp
   test_solid_classifier.cpp
 )
 target_link_libraries(test_remesh PRIVATE hexflow::kernels hexflow::datasets)

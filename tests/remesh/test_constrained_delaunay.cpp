@@ -91,7 +91,11 @@ TEST(ConstrainedDelaunay, CylinderRemovesPointsNearTheBorder) {
   r.border.points.emplace_back(w.x() * (1 - 0.1 * h), w.y() * (1 - 0.1 * h), w.z());
   r.on_boundary.push_back(0);
   const auto t = constrained_delaunay(r.border.points, r.border.tris, {.h = h});
-  EXPECT_EQ(t.removed_interior, 1u);
+  // That point, and any grid point the border's chords pass within 0.25 h of (the border's
+  // vertices decide how many: 0 to 2 on this grid).
+  EXPECT_GE(t.removed_interior, 1u);
+  EXPECT_LE(t.removed_interior, 3u);
+  EXPECT_EQ(std::count(t.source_point.begin(), t.source_point.end(), index_t(r.border.points.size() - 1)), 0);
   EXPECT_EQ(t.removed_outside, 1u);
   EXPECT_EQ(t.border_vertices + t.interior_points + t.removed_interior + t.removed_outside, r.border.points.size());
   EXPECT_EQ(t.mesh.points.size(), t.border_vertices + t.interior_points + t.steiner_points);

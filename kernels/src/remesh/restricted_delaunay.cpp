@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "../tetgen/tetgen_adapter.h"
+#include "slab_delaunay.h"
 #include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/hash.h"
@@ -16,6 +16,8 @@
 namespace hexflow::kernels::detail {
 
 namespace {
+constexpr std::size_t kFarCorners = 8;
+
 // Circumcentre of a tet; non-finite only for an exactly flat tet, which a Delaunay
 // tetrahedralization does not contain.
 Vec3 circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
@@ -24,6 +26,21 @@ Vec3 circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return a + (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u) + w.squaredNorm() * u.cross(v)) / det;
 }
 
+// The corners of the seeds' box grown by twice its diagonal on every side, each moved by a
+// different fraction of the diagonal (eight corners of a box are co-spherical). A tet with a
+// corner has its circumcentre outside the solid (a ball from inside the box reaching a corner
+// would hold every seed), so no restricted facet has one, and the facets a corner's tets meet
+// are those whose dual Voronoi edge was a ray to infinity before: the same restricted facets.
+// With them the hull is theirs, which lets the Delaunay triangulation be cut into slabs.
+void add_far_corners(std::vector<Vec3>& points) {
+  const BoundingBox box = bounding_box(points);
+  const double diagonal = std::max(box.diagonal(), 1e-300);
+  const Vec3 centre = 0.5 * (box.min + box.max), half = 0.5 * box.extent() + Vec3::Constant(2 * diagonal);
+  for (std::uint64_t k = 0; k < kFarCorners; ++k) {
+    const Vec3 sign((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
+    points.push_back(centre + sign.cwiseProduct(half) + jitter_offset(1000003 + k, 0.05 * diagonal));
+  }
+}
 }  // namespace
 
 Vec3 jitter_offset(std::uint64_t i, double amplitude) {
@@ -41,9 +58,13 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
   TetMesh del;
   del.points.resize(original.size());
   for (std::size_t i = 0; i < original.size(); ++i) del.points[i] = original[i] + jitter_offset(i, jitter);
+  add_far_corners(del.points);
   const std::vector<Vec3>& seeds = del.points;
-  del.tets = run_tetgen_delaunay(seeds);
-  orient_tets_positive(del);
+  SlabDelaunay sd = slab_delaunay(seeds, delaunay_slabs(original.size()), kFarCorners);
+  r.delaunay_slabs = sd.slabs;
+  r.delaunay_merged_points = sd.merged_points;
+  r.delaunay_fallback = sd.fallback;
+  del.tets = std::move(sd.tets);
   const std::size_t nt = del.tets.size();
   r.centres.resize(nt);
   r.inside.resize(nt);
@@ -64,7 +85,7 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
                                 r.inside[t] = solid.inside(x) ? 1 : 0;
                               }
                             });
-  const TetAdjacency adj = build_tet_adjacency(del);
+  const TetAdjacency& adj = sd.adjacency;
   if (adj.num_nonmanifold_facets)
     throw InternalError("TetGen's Delaunay tetrahedralization has non-manifold facets", std::source_location::current());
   for (std::size_t t = 0; t < nt; ++t) {
@@ -75,11 +96,26 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
       if (other != kInvalid && r.inside[other]) continue;
       const auto& fv = kTetFacetVerts[lf];
       const Tet& c = del.tets[t];
-      r.tris.push_back({c[fv[0]], c[fv[1]], c[fv[2]]});
+      Tri f{c[fv[0]], c[fv[1]], c[fv[2]]};
+      std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());  // the same orientation
+      r.tris.push_back(f);
       r.tri_inner.push_back(static_cast<index_t>(t));
       r.tri_outer.push_back(other);
     }
   }
+  // The tets come in an order that depends on the slabs and on TetGen's shuffles; the
+  // triangles (each facet once, its smallest vertex first) are put in one order of their own.
+  std::vector<index_t> order(r.tris.size());
+  std::iota(order.begin(), order.end(), index_t{0});
+  oneapi::tbb::parallel_sort(order.begin(), order.end(), [&](index_t a, index_t b) { return r.tris[a] < r.tris[b]; });
+  auto permuted = [&](const auto& v) {
+    std::remove_cvref_t<decltype(v)> out(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+    return out;
+  };
+  r.tris = permuted(r.tris);
+  r.tri_inner = permuted(r.tri_inner);
+  r.tri_outer = permuted(r.tri_outer);
   r.tets = std::move(del.tets);
   r.points = std::move(del.points);
   return r;

@@ -34,11 +34,17 @@ struct RestrictedDelaunay {
   std::vector<Tri> tris;             ///< restricted facets, over seed indices, oriented outward
   std::vector<index_t> tri_inner;    ///< inside tet of each restricted facet
   std::vector<index_t> tri_outer;    ///< outside tet across it, kInvalid for a hull facet
+  std::size_t delaunay_slabs = 1;          ///< slabs the Delaunay triangulation was cut into
+  std::size_t delaunay_merged_points = 0;  ///< of them, seeds triangulated again across the cuts
+  const char* delaunay_fallback = nullptr;  ///< why the slabs were given up, if they were
 };
 
 /// Every tet's circumcentre is computed from its vertices in increasing index order, so a tet
 /// that a later round finds again (seeds are only appended and keep their jitter) gets bitwise
-/// the same centre and the same label, whatever vertex order TetGen returns it in.
+/// the same centre and the same label, whatever vertex order TetGen returns it in. The
+/// Delaunay triangulation of the jittered seeds (and eight far corners) is unique, so the
+/// triangles, in their own order, are the same whatever the slab count (slab_delaunay.h) and
+/// the thread count; only the tets' order and the indices in tri_inner / tri_outer vary.
 RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& seeds, const SolidClassifier& solid, double jitter);
 
 /// A spot where the restricted triangles are not a 2-manifold: an edge with more than two

@@ -1,5 +1,8 @@
 #include "tetgen_adapter.h"
 
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
 #include <cstdint>
 #include <limits>
 #include <mutex>
@@ -9,6 +12,7 @@
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/hash.h"
 #include "tetgen_assert.h"
+#include "tetgen_exactinit.h"
 
 #ifndef TETLIBRARY
 #define TETLIBRARY
@@ -70,25 +74,24 @@ bool points_span_3d(const std::vector<Vec3>& points) {
   return false;
 }
 
-std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points) {
+namespace {
+// The Delaunay run itself; the caller holds tetgen_mutex(). A failed assertion is a GeometryError.
+std::vector<Tet> delaunay_locked(const std::vector<Vec3>& points, const char* switches) {
   if (points.size() < 4) throw GeometryError("a Delaunay tetrahedralization needs at least 4 points");
   if (points.size() > static_cast<std::size_t>(std::numeric_limits<int>::max() / 3))
     throw GeometryError("too many points for TetGen");
   if (!points_span_3d(points)) throw GeometryError("the points are coplanar: they have no Delaunay tetrahedralization");
   tetgenio in, out;
   fill_points(in, points);  // tetgenio's destructor delete[]s the list
-  std::string sw = "QJ";
-  {
-    std::lock_guard<std::mutex> lock(tetgen_mutex());
-    link_tetgen_assertions();
-    try {
-      tetrahedralize(sw.data(), &in, &out);
-    } catch (int code) {
-      if (code == 10 || code == 4) throw GeometryError("the points are degenerate (all coplanar?): no Delaunay tetrahedra");
-      rethrow_tetgen(code);
-    } catch (const TetgenAssertion& a) {
-      rethrow_assertion(a);
-    }
+  std::string sw = switches;
+  link_tetgen_assertions();
+  try {
+    tetrahedralize(sw.data(), &in, &out);
+  } catch (int code) {
+    if (code == 10 || code == 4) throw GeometryError("the points are degenerate (all coplanar?): no Delaunay tetrahedra");
+    rethrow_tetgen(code);
+  } catch (const TetgenAssertion& a) {
+    rethrow_assertion(a);
   }
   if (out.numberoftetrahedra > 0 && out.numberofcorners != 4)
     throw InternalError("TetGen returned non-linear tets", std::source_location::current());
@@ -104,6 +107,56 @@ std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points) {
       tets[t][k] = static_cast<index_t>(v);
     }
   return tets;
+}
+}  // namespace
+
+std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points) {
+  std::lock_guard<std::mutex> lock(tetgen_mutex());
+  return delaunay_locked(points, "QJ");
+}
+
+bool tetgen_runs_concurrently() {
+  // Whether hexflow's exactinit() takes TetGen's place (tetgen_exactinit.cpp): one small run
+  // must go through it. Decided once, before any concurrent run.
+  static const bool yes = [] {
+    const std::vector<Vec3> tet{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(0.3, 0.3, 0.3)};
+    std::lock_guard<std::mutex> lock(tetgen_mutex());
+    const std::uint64_t before = tetgen_exactinit_calls();
+    try {
+      delaunay_locked(tet, "QJ");
+    } catch (const Error&) {
+      return false;
+    }
+    return tetgen_exactinit_calls() == before + 1;
+  }();
+  return yes;
+}
+
+std::vector<std::optional<std::vector<Tet>>> run_tetgen_delaunays(const std::vector<std::vector<Vec3>>& sets) {
+  std::vector<std::optional<std::vector<Tet>>> out(sets.size());
+  const bool concurrent = tetgen_runs_concurrently();
+  // TetGen's shared state is its predicates' globals, which exactinit() rewrites at the start
+  // of every run (tetgen_exactinit.cpp keeps them for the runs here: no static filter, -X1),
+  // tetgenmesh's static tables (constants) and rand(), which shuffles the insertion order (so
+  // the tets come in an order that depends on the overlap; the tets themselves do not, for
+  // points in general position). No other TetGen run may overlap these: the lock is held
+  // throughout, and the runs are isolated so that this thread takes no outside task that
+  // would wait for the lock.
+  std::lock_guard<std::mutex> lock(tetgen_mutex());
+  auto run = [&](std::size_t i) {
+    try {
+      out[i] = delaunay_locked(sets[i], "QJX1");
+    } catch (const Error&) {
+      out[i].reset();  // the caller falls back on one run of the union
+    }
+  };
+  if (!concurrent) {
+    for (std::size_t i = 0; i < sets.size(); ++i) run(i);
+    return out;
+  }
+  oneapi::tbb::this_task_arena::isolate(
+      [&] { oneapi::tbb::parallel_for(std::size_t{0}, sets.size(), std::size_t{1}, [&](std::size_t i) { run(i); }); });
+  return out;
 }
 
 namespace {

@@ -1,5 +1,6 @@
 /// detail: the only bridge to TetGen's API (tetgen.h is included by tetgen_adapter.cpp alone).
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,5 +31,16 @@ bool points_span_3d(const std::vector<Vec3>& points);
 /// result is a deterministic function of the points. Serialized like run_tetgen_plc; a failed
 /// TetGen assertion is a GeometryError (no retry: the seeds come jittered).
 std::vector<Tet> run_tetgen_delaunay(const std::vector<Vec3>& points);
+
+/// The Delaunay tetrahedralizations of several point sets at once, each the set of tets
+/// run_tetgen_delaunay gives (TetGen's predicates without their static filter), in an order that
+/// may differ; nullopt where a set's run failed. The runs overlap where
+/// tetgen_runs_concurrently(), else they run one after the other.
+std::vector<std::optional<std::vector<Tet>>> run_tetgen_delaunays(const std::vector<std::vector<Vec3>>& sets);
+
+/// Whether TetGen runs may overlap in this process: hexflow's exactinit() has taken TetGen's
+/// place (it has where the executable exports it, as the linker does for a symbol a shared
+/// library calls through its PLT).
+bool tetgen_runs_concurrently();
 
 }  // namespace hexflow::kernels::detail

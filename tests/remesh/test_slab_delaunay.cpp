@@ -1,0 +1,182 @@
+// The slab-parallel Delaunay tetrahedralization against one TetGen run of the same points: the
+// same tets (the triangulation of points in general position is unique), at any thread count.
+#include <gtest/gtest.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hexflow/datasets/catalog.h"
+#include "hexflow/engine/surface_samples.h"
+#include "hexflow/engine/tet_mesh.h"
+#include "remesh/restricted_delaunay.h"
+#include "remesh/slab_delaunay.h"
+#include "remesh_test_support.h"
+#include "tetgen/tetgen_adapter.h"
+
+namespace hexflow {
+namespace {
+
+using kernels::detail::slab_delaunay;
+
+std::vector<Tet> canonical(std::vector<Tet> tets) {
+  for (Tet& t : tets) std::sort(t.begin(), t.end());
+  std::sort(tets.begin(), tets.end());
+  return tets;
+}
+
+// As the refinement's seeds are: moved by a hash of their index, 1e-6 of the spacing.
+std::vector<Vec3> jittered(std::vector<Vec3> pts, double amplitude) {
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    pts[i] += amplitude * Vec3(test::hash_unit(i, 11), test::hash_unit(i, 12), test::hash_unit(i, 13));
+  return pts;
+}
+
+// Eight far corners, as the refinement adds them: the hull is theirs.
+std::vector<Vec3> with_corners(std::vector<Vec3> pts) {
+  const BoundingBox box = bounding_box(pts);
+  const double diagonal = box.diagonal();
+  for (std::uint64_t k = 0; k < 8; ++k) {
+    const Vec3 sign((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
+    pts.push_back(0.5 * (box.min + box.max) + sign.cwiseProduct(0.5 * box.extent() + Vec3::Constant(2 * diagonal)) +
+                  0.05 * diagonal * Vec3(test::hash_unit(k, 21), test::hash_unit(k, 22), test::hash_unit(k, 23)));
+  }
+  return pts;
+}
+
+void expect_same_as_one_run(const std::vector<Vec3>& pts, std::size_t slabs, bool expect_merge, std::size_t shared = 0) {
+  const kernels::detail::SlabDelaunay d = slab_delaunay(pts, slabs, shared);
+  const std::vector<Tet> reference = canonical(kernels::detail::run_tetgen_delaunay(pts));
+  EXPECT_EQ(d.slabs, slabs);
+  if (expect_merge) {
+    EXPECT_EQ(d.fallback, nullptr) << d.fallback << " (" << d.merged_points << " of " << pts.size() << " points)";
+    EXPECT_GT(d.merged_points, 0u);
+    EXPECT_LT(2 * d.merged_points, pts.size());
+  }
+  ASSERT_EQ(d.tets.size(), reference.size());
+  EXPECT_TRUE(canonical(d.tets) == reference);
+  // Positively oriented, and the adjacency is of these tets.
+  TetMesh m{pts, d.tets};
+  EXPECT_EQ(orient_tets_positive(m), 0u);
+  EXPECT_EQ(d.adjacency.opposite.size(), 4 * d.tets.size());
+  EXPECT_EQ(d.adjacency.num_nonmanifold_facets, 0u);
+}
+
+TEST(SlabDelaunay, RandomPointsInACube) {
+  std::vector<Vec3> pts;
+  for (std::uint64_t i = 0; i < 20000; ++i) pts.emplace_back(test::hash_unit(i, 1), test::hash_unit(i, 2), test::hash_unit(i, 3));
+  expect_same_as_one_run(pts, 4, true);
+}
+
+// Points on a sphere, jittered (exactly on it, every tet has the same circumsphere: the
+// degenerate case the refinement's jitter rules out).
+std::vector<Vec3> sphere_points(std::size_t n) {
+  std::vector<Vec3> pts;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const Vec3 d(test::hash_unit(i, 1), test::hash_unit(i, 2), test::hash_unit(i, 3));
+    if (d.norm() > 1e-3) pts.push_back(d.normalized());
+  }
+  return jittered(pts, 1e-7);
+}
+
+TEST(SlabDelaunay, PointsOnASphere) {
+  // Every point on the hull: the slabs' hull facets are mostly the whole hull's.
+  expect_same_as_one_run(sphere_points(20000), 3, true);
+}
+
+TEST(SlabDelaunay, PointsOnASphereWithFarCorners) {
+  expect_same_as_one_run(with_corners(sphere_points(20000)), 3, true, 8);
+}
+
+TEST(SlabDelaunay, JitteredGridOnABoxSurface) {
+  // Grid points on flat faces, moved 1e-6 of their spacing: the near-flat tets across the faces
+  // have near-plane circumspheres, decided without a centre.
+  std::vector<Vec3> pts;
+  const int nx = 60, ny = 30, nz = 30;
+  const double hs = 1.0 / 30;
+  for (int i = 0; i <= nx; ++i)
+    for (int j = 0; j <= ny; ++j)
+      for (int k = 0; k <= nz; ++k)
+        if (i == 0 || i == nx || j == 0 || j == ny || k == 0 || k == nz) pts.emplace_back(i * hs, j * hs, k * hs);
+  expect_same_as_one_run(jittered(pts, 1e-6 * hs), 4, false);
+  expect_same_as_one_run(with_corners(jittered(pts, 1e-6 * hs)), 4, true, 8);
+}
+
+TEST(SlabDelaunay, SamplesOfACatalogPart) {
+  // A non-convex part with holes: interior tets with large circumspheres cross the cuts.
+  const TriSurface s = datasets::make_model("engine_block", 0).surface;
+  const double spacing = 0.01 * bounding_box(s.points).diagonal();
+  std::vector<Vec3> pts = sample_triangles(s.points, s.tris, spacing);
+  ASSERT_GT(pts.size(), 20000u);
+  expect_same_as_one_run(with_corners(jittered(pts, 1e-6 * spacing)), 5, true, 8);
+}
+
+TEST(SlabDelaunay, TheSameTetsAtOneAndTwoThreads) {
+  // Overlapping TetGen runs shuffle each other's insertion order (rand()): the tets' order may
+  // differ, the tets may not.
+  std::vector<Vec3> pts = sphere_points(20000);
+  for (Vec3& p : pts) p = p.cwiseProduct(Vec3(3, 1, 1));
+  std::vector<Tet> one, two;
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 1);
+    one = canonical(slab_delaunay(pts, 4).tets);
+  }
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 2);
+    for (int rep = 0; rep < 3; ++rep) {
+      two = canonical(slab_delaunay(pts, 4).tets);
+      EXPECT_TRUE(one == two) << "run " << rep;
+    }
+  }
+}
+
+TEST(RestrictedDelaunay, TheSameTrianglesInTheSameOrderAtAnySlabCount) {
+  // One slab at 1 thread, two at 2: the restricted triangles and their dual tets' centres agree.
+  const TriSurface s = datasets::make_model("engine_block", 0).surface;
+  const kernels::detail::SolidClassifier solid(s);
+  const double spacing = 0.01 * bounding_box(s.points).diagonal();
+  const std::vector<Vec3> seeds = sample_triangles(s.points, s.tris, spacing);
+  ASSERT_GT(seeds.size(), 2 * 20000u);
+  kernels::detail::RestrictedDelaunay one, two;
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 1);
+    one = kernels::detail::restricted_delaunay(seeds, solid, 1e-6 * spacing);
+  }
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 2);
+    two = kernels::detail::restricted_delaunay(seeds, solid, 1e-6 * spacing);
+  }
+  EXPECT_EQ(one.delaunay_slabs, 1u);
+  EXPECT_EQ(two.delaunay_slabs, std::min<std::size_t>(2, oneapi::tbb::this_task_arena::max_concurrency()));
+  EXPECT_EQ(two.delaunay_fallback, nullptr);
+  ASSERT_GT(one.tris.size(), 0u);
+  ASSERT_TRUE(one.tris == two.tris);
+  for (std::size_t i = 0; i < one.tris.size(); ++i) {
+    ASSERT_EQ(one.centres[one.tri_inner[i]], two.centres[two.tri_inner[i]]) << i;
+    ASSERT_EQ(one.tri_outer[i] == kInvalid, two.tri_outer[i] == kInvalid) << i;
+    if (one.tri_outer[i] != kInvalid) {
+      ASSERT_EQ(one.centres[one.tri_outer[i]], two.centres[two.tri_outer[i]]) << i;
+    }
+  }
+}
+
+TEST(SlabDelaunay, FewPointsOrOneSlabAreOneRun) {
+  std::vector<Vec3> pts;
+  for (std::uint64_t i = 0; i < 100; ++i) pts.emplace_back(test::hash_unit(i, 1), test::hash_unit(i, 2), test::hash_unit(i, 3));
+  const auto d = slab_delaunay(pts, 4);
+  EXPECT_EQ(d.slabs, 1u);
+  EXPECT_TRUE(canonical(d.tets) == canonical(kernels::detail::run_tetgen_delaunay(pts)));
+  ASSERT_TRUE(kernels::detail::tetgen_runs_concurrently());  // hexflow's exactinit() took TetGen's place
+  {
+    oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 1);
+    EXPECT_EQ(kernels::detail::delaunay_slabs(100000), 1u);
+  }
+  oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 2);
+  const std::size_t two = std::min<std::size_t>(2, oneapi::tbb::this_task_arena::max_concurrency());
+  EXPECT_EQ(kernels::detail::delaunay_slabs(1000), 1u);
+  EXPECT_EQ(kernels::detail::delaunay_slabs(100000), two);
+}
+
+}  // namespace
+}  // namespace hexflow
