@@ -27,6 +27,19 @@ TEST(CellMinHash, KeepsTheSmallestItemPerKeyUnderConcurrentInserts) {
   EXPECT_EQ(found, 0u);
 }
 
+TEST(CellMinHash, KeepsEveryKeyApartWhenProbeChainsAreLong) {
+  // A table sized for the keys, not the items (38% full): many inserts probe past slots of other
+  // keys while those slots are being claimed and lowered by other tasks.
+  const std::uint32_t n = 100000, keys = n / 2;
+  auto key_of = [&](std::uint32_t item) { return std::uint64_t{item % keys} * 1024 + 7; };
+  kernels::CellMinHash h(keys);
+  oneapi::tbb::parallel_for(std::uint32_t{0}, n, [&](std::uint32_t k) {
+    const std::uint32_t item = n - 1 - k;  // the larger item of each key first, mostly
+    h.insert(key_of(item), item);
+  });
+  for (std::uint32_t k = 0; k < keys; ++k) ASSERT_EQ(h.find(key_of(k)), k) << "key " << k;
+}
+
 // Clusters of radius << tolerance, separated by >> tolerance.
 std::vector<Vec3> clustered(std::size_t clusters, std::vector<std::uint32_t>& cluster_of) {
   std::mt19937_64 rng(42);
