@@ -224,6 +224,10 @@ nlohmann::json pipeline_json(const graph::PipelineResult& r, const nlohmann::jso
   j["substage_timings_s"] = {{"restricted_delaunay", r.remesh.restricted_delaunay_seconds},
                              {"hausdorff_distances", r.remesh.distance_seconds},
                              {"tetgen_t_prime", r.tprime.tetgen_seconds}};
+  // The refinement's Delaunay slabs follow the thread count (the tets do not).
+  j["delaunay_slabs"] = {{"slabs", r.remesh.delaunay_slabs},
+                         {"merged_points", r.remesh.delaunay_merged_points},
+                         {"fallback_rounds", r.remesh.delaunay_fallbacks}};
   j["peak_memory_bytes"] = r.peak_memory_bytes;
   j["threads"] = oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism);
   j["options"] = options;

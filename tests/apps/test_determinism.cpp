@@ -15,7 +15,7 @@ namespace hexflow {
 namespace {
 
 nlohmann::json without_run_facts(nlohmann::json j) {
-  for (const char* k : {"timings_s", "stage_timings_s", "substage_timings_s", "threads", "peak_memory_bytes"})
+  for (const char* k : {"timings_s", "stage_timings_s", "substage_timings_s", "delaunay_slabs", "threads", "peak_memory_bytes"})
     j.erase(k);
   return j;
 }

@@ -170,7 +170,7 @@ TEST_F(MeshCli, SameBytesAtOneAndTwoThreads) {
   auto j1 = nlohmann::json::parse(test::read_file(path("c1.json")));
   auto j2 = nlohmann::json::parse(test::read_file(path("c2.json")));
   for (auto* j : {&j1, &j2}) {
-    for (const char* k : {"timings_s", "stage_timings_s", "substage_timings_s", "threads", "peak_memory_bytes"})
+    for (const char* k : {"timings_s", "stage_timings_s", "substage_timings_s", "delaunay_slabs", "threads", "peak_memory_bytes"})
       j->erase(k);
     (*j)["options"].erase("output");
   }

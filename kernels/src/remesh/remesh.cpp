@@ -302,6 +302,9 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
     rdt = timed(res.restricted_delaunay_seconds,
                 [&] { return detail::restricted_delaunay(seeds, solid, kJitter * res.h); });
     ++res.rounds;
+    res.delaunay_slabs = rdt.delaunay_slabs;
+    res.delaunay_merged_points = rdt.delaunay_merged_points;
+    res.delaunay_fallbacks += rdt.delaunay_fallback != nullptr;
     progress_tick();
     // No facet at all: every Voronoi vertex of the seeds lies on one side of dT, as when the
     // solid is far thinner than the seed spacing everywhere (a needle of width 1 at h = 3600:

@@ -96,6 +96,12 @@ struct RemeshResult {
   /// distances (samples both ways, all rounds), for the stage's profile; not part of the result.
   double restricted_delaunay_seconds = 0;
   double distance_seconds = 0;
+  /// How the rounds' Delaunay triangulations were cut (by the thread count: not part of the
+  /// result either): slabs of the last round, seeds it triangulated again across the cuts, and
+  /// rounds whose slabs were given up for one TetGen run.
+  std::size_t delaunay_slabs = 1;
+  std::size_t delaunay_merged_points = 0;
+  std::size_t delaunay_fallbacks = 0;
   std::size_t initial_triangles = 0;  ///< of the first restricted Delaunay triangulation
   std::size_t triangles = 0;          ///< of the returned border
 };
