@@ -249,7 +249,6 @@ SlabDelaunay slab_delaunay(const std::vector<Vec3>& points, std::size_t slabs, s
   std::vector<std::vector<Tet>> proven(slabs);
   oneapi::tbb::parallel_for(std::size_t{0}, slabs, std::size_t{1}, [&](std::size_t s) {
     TetMesh mesh{std::move(local[s]), std::move(*runs[s])};
-    orient_tets_positive(mesh);
     // Hull facets matter only for points on a slab's hull; shared points enclosing the rest
     // leave none there (every other point's Voronoi cell is bounded).
     const TetAdjacency adj = shared ? TetAdjacency{} : build_tet_adjacency(mesh);
@@ -257,6 +256,7 @@ SlabDelaunay slab_delaunay(const std::vector<Vec3>& points, std::size_t slabs, s
     for (std::size_t o = 0; o < slabs; ++o)
       if (o != s) others.push_back(&trees[o]);
     std::vector<std::uint8_t> ok(mesh.tets.size());
+    std::vector<Tet> oriented(mesh.tets.size());  // vertices by global id, then positively oriented
     oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, mesh.tets.size(), kGrainQuery),
                               [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
       for (std::size_t t = r.begin(); t != r.end(); ++t) {
@@ -278,6 +278,7 @@ SlabDelaunay slab_delaunay(const std::vector<Vec3>& points, std::size_t slabs, s
           conflict = halfspace_conflict(p[f[0]], p[f[1]], p[f[2]], p[o[lf]], others);
         }
         ok[t] = !conflict;
+        oriented[t] = c;
         if (conflict)
           for (index_t v : c) std::atomic_ref<std::uint8_t>(in_u[ids[s][v]]).store(1, std::memory_order_relaxed);
       }
@@ -285,7 +286,7 @@ SlabDelaunay slab_delaunay(const std::vector<Vec3>& points, std::size_t slabs, s
     for (std::size_t t = 0; t < mesh.tets.size(); ++t)
       if (ok[t]) {
         Tet g;
-        for (int k = 0; k < 4; ++k) g[k] = ids[s][mesh.tets[t][k]];
+        for (int k = 0; k < 4; ++k) g[k] = ids[s][oriented[t][k]];
         proven[s].push_back(g);
       }
   });
