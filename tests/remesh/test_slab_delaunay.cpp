@@ -120,12 +120,17 @@ TEST(SlabDelaunay, TheSameTetsAtOneAndTwoThreads) {
   std::vector<Tet> one, two;
   {
     oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 1);
-    one = canonical(slab_delaunay(pts, 4).tets);
+    const auto d = slab_delaunay(pts, 4);
+    ASSERT_EQ(d.fallback, nullptr) << d.fallback;  // the merge itself, not one run
+    one = canonical(d.tets);
   }
   {
     oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, 2);
     for (int rep = 0; rep < 3; ++rep) {
-      two = canonical(slab_delaunay(pts, 4).tets);
+      const auto d = slab_delaunay(pts, 4);
+      ASSERT_EQ(d.fallback, nullptr) << d.fallback;
+      EXPECT_GT(d.merged_points, 0u);
+      two = canonical(d.tets);
       EXPECT_TRUE(one == two) << "run " << rep;
     }
   }

@@ -26,14 +26,15 @@ Vec3 circumcentre(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return a + (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u) + w.squaredNorm() * u.cross(v)) / det;
 }
 
-// The corners of the seeds' box grown by twice its diagonal on every side, each moved by a
-// different fraction of the diagonal (eight corners of a box are co-spherical). A tet with a
-// corner has its circumcentre outside the solid (a ball from inside the box reaching a corner
-// would hold every seed), so no restricted facet has one, and the facets a corner's tets meet
-// are those whose dual Voronoi edge was a ray to infinity before: the same restricted facets.
-// With them the hull is theirs, which lets the Delaunay triangulation be cut into slabs.
-void add_far_corners(std::vector<Vec3>& points) {
-  const BoundingBox box = bounding_box(points);
+// The corners of the box of the seeds and the solid grown by twice its diagonal on every side,
+// each moved by a different fraction of the diagonal (eight corners of a box are
+// co-spherical). A tet with a corner has its circumcentre outside the solid (a ball from inside
+// the box reaching a corner would hold every seed), so no inside tet changes: the corners' tets
+// replace outside tets and the hull's rays only, and the restricted facets stay the same. With
+// them the hull is theirs, which lets the Delaunay triangulation be cut into slabs.
+void add_far_corners(std::vector<Vec3>& points, const BoundingBox& solid) {
+  BoundingBox box = bounding_box(points);
+  box.extend(solid);
   const double diagonal = std::max(box.diagonal(), 1e-300);
   const Vec3 centre = 0.5 * (box.min + box.max), half = 0.5 * box.extent() + Vec3::Constant(2 * diagonal);
   for (std::uint64_t k = 0; k < kFarCorners; ++k) {
@@ -58,7 +59,7 @@ RestrictedDelaunay restricted_delaunay(const std::vector<Vec3>& original, const 
   TetMesh del;
   del.points.resize(original.size());
   for (std::size_t i = 0; i < original.size(); ++i) del.points[i] = original[i] + jitter_offset(i, jitter);
-  add_far_corners(del.points);
+  add_far_corners(del.points, solid.bounds());
   const std::vector<Vec3>& seeds = del.points;
   SlabDelaunay sd = slab_delaunay(seeds, delaunay_slabs(original.size()), kFarCorners);
   r.delaunay_slabs = sd.slabs;

@@ -27,13 +27,15 @@ namespace hexflow::kernels::detail {
 /// circumcentre is meaningful, and TetGen's exact predicates decide the rest (algorithms.md
 /// 6.2). Outputs refer to seed indices, so callers keep the original coordinates.
 struct RestrictedDelaunay {
-  std::vector<Vec3> points;           ///< the jittered seeds the combinatorics were computed on
-  std::vector<Tet> tets;             ///< Delaunay tets over seed indices, positively oriented
+  /// The jittered seeds the combinatorics were computed on, then the eight far corners (indices
+  /// from seeds.size() on; no restricted facet has one).
+  std::vector<Vec3> points;
+  std::vector<Tet> tets;             ///< Delaunay tets over `points`, positively oriented
   std::vector<Vec3> centres;         ///< circumcentre per tet
   std::vector<std::uint8_t> inside;  ///< 1 where the circumcentre is strictly inside dT
   std::vector<Tri> tris;             ///< restricted facets, over seed indices, oriented outward
   std::vector<index_t> tri_inner;    ///< inside tet of each restricted facet
-  std::vector<index_t> tri_outer;    ///< outside tet across it, kInvalid for a hull facet
+  std::vector<index_t> tri_outer;    ///< outside tet across it (kInvalid for a hull facet: none, with the corners)
   std::size_t delaunay_slabs = 1;          ///< slabs the Delaunay triangulation was cut into
   std::size_t delaunay_merged_points = 0;  ///< of them, seeds triangulated again across the cuts
   const char* delaunay_fallback = nullptr;  ///< why the slabs were given up, if they were

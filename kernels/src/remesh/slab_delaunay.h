@@ -42,7 +42,7 @@ struct SlabDelaunay {
 /// across the whole face, and every slab's hull there would be in conflict.
 SlabDelaunay slab_delaunay(const std::vector<Vec3>& points, std::size_t slabs, std::size_t shared = 0);
 
-/// The slab count for n points: one per thread, at least 20,000 points each, 16 at most; 1 where
+/// The slab count for n points: one per thread, at least 8192 points each, 16 at most; 1 where
 /// TetGen runs cannot overlap (tetgen_runs_concurrently). The tets do not depend on it, only
 /// their order.
 std::size_t delaunay_slabs(std::size_t n);

@@ -135,13 +135,14 @@ bool tetgen_runs_concurrently() {
 std::vector<std::optional<std::vector<Tet>>> run_tetgen_delaunays(const std::vector<std::vector<Vec3>>& sets) {
   std::vector<std::optional<std::vector<Tet>>> out(sets.size());
   const bool concurrent = tetgen_runs_concurrently();
-  // TetGen's shared state is its predicates' globals, which exactinit() rewrites at the start
-  // of every run (tetgen_exactinit.cpp keeps them for the runs here: no static filter, -X1),
-  // tetgenmesh's static tables (constants) and rand(), which shuffles the insertion order (so
-  // the tets come in an order that depends on the overlap; the tets themselves do not, for
-  // points in general position). No other TetGen run may overlap these: the lock is held
-  // throughout, and the runs are isolated so that this thread takes no outside task that
-  // would wait for the lock.
+  // TetGen's shared state: its predicates' globals, which exactinit() rewrites at the start of
+  // every run (tetgen_exactinit.cpp keeps them for the runs here: no static filter, -X1);
+  // tetgenmesh's static tables, which inittables() rewrites at the start of every run with the
+  // same values (aligned ints: a formal race, harmless with this libtet; TSan does not see into
+  // it); and rand(), which shuffles the insertion order (so the tets come in an order that
+  // depends on the overlap; the tets themselves do not, for points in general position). No
+  // other TetGen run may overlap these: the lock is held throughout, and the runs are isolated
+  // so that this thread takes no outside task that would wait for the lock.
   std::lock_guard<std::mutex> lock(tetgen_mutex());
   auto run = [&](std::size_t i) {
     try {
