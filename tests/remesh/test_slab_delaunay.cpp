@@ -1,5 +1,7 @@
 // The slab-parallel Delaunay tetrahedralization against one TetGen run of the same points: the
-// same tets (the triangulation of points in general position is unique), at any thread count.
+// same tets (the triangulation of points in general position is unique), at any thread count;
+// and the restricted Delaunay triangulation built on it, with its far corners, against one
+// built on the seeds alone.
 #include <gtest/gtest.h>
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/task_arena.h>
@@ -8,7 +10,9 @@
 #include <cmath>
 
 #include "hexflow/datasets/catalog.h"
+#include "hexflow/engine/cell_tables.h"
 #include "hexflow/engine/surface_samples.h"
+#include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/engine/tet_mesh.h"
 #include "remesh/restricted_delaunay.h"
 #include "remesh/slab_delaunay.h"
@@ -164,6 +168,46 @@ TEST(RestrictedDelaunay, TheSameTrianglesInTheSameOrderAtAnySlabCount) {
       ASSERT_EQ(one.centres[one.tri_outer[i]], two.centres[two.tri_outer[i]]) << i;
     }
   }
+}
+
+TEST(RestrictedDelaunay, TheFarCornersChangeNoRestrictedFacet) {
+  // Reference: the jittered seeds alone in one TetGen run, each tet labelled by its circumcentre
+  // (computed as restricted_delaunay does, from the vertices in index order), the facets between
+  // an inside tet and an outside one or the hull.
+  const TriSurface s = datasets::make_model("engine_block", 0).surface;
+  const kernels::detail::SolidClassifier solid(s);
+  const double spacing = 0.02 * bounding_box(s.points).diagonal(), jitter = 1e-6 * spacing;
+  const std::vector<Vec3> seeds = sample_triangles(s.points, s.tris, spacing);
+  TetMesh m;
+  for (std::size_t i = 0; i < seeds.size(); ++i) m.points.push_back(seeds[i] + kernels::detail::jitter_offset(i, jitter));
+  m.tets = kernels::detail::run_tetgen_delaunay(m.points);
+  orient_tets_positive(m);
+  const TetAdjacency adj = build_tet_adjacency(m);
+  std::vector<std::uint8_t> inside(m.tets.size());
+  for (std::size_t t = 0; t < m.tets.size(); ++t) {
+    Tet c = m.tets[t];
+    std::sort(c.begin(), c.end());
+    const Vec3 a = m.points[c[0]], u = m.points[c[1]] - a, v = m.points[c[2]] - a, w = m.points[c[3]] - a;
+    const double det = 2.0 * u.dot(v.cross(w));
+    const Vec3 x = a + (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u) + w.squaredNorm() * u.cross(v)) / det;
+    inside[t] = solid.inside(x) ? 1 : 0;
+  }
+  std::vector<Tri> reference;
+  for (std::size_t t = 0; t < m.tets.size(); ++t)
+    for (unsigned lf = 0; lf < 4 && inside[t]; ++lf) {
+      const FacetId g = adj.opposite[facet_of(static_cast<TetId>(t), lf)];
+      if (g != kBorder && inside[tet_of(g)]) continue;
+      const auto& fv = kTetFacetVerts[lf];
+      Tri f{m.tets[t][fv[0]], m.tets[t][fv[1]], m.tets[t][fv[2]]};
+      std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
+      reference.push_back(f);
+    }
+  std::sort(reference.begin(), reference.end());
+  const auto r = kernels::detail::restricted_delaunay(seeds, solid, jitter);
+  ASSERT_GT(reference.size(), 1000u);
+  EXPECT_EQ(r.points.size(), seeds.size() + 8);
+  EXPECT_TRUE(r.tris == reference) << r.tris.size() << " restricted facets against " << reference.size();
+  for (index_t o : r.tri_outer) EXPECT_NE(o, kInvalid);  // the corners' tets close every hull ray
 }
 
 TEST(SlabDelaunay, FewPointsOrOneSlabAreOneRun) {
