@@ -17,6 +17,7 @@ add_library(hexflow_engine
   src/hexdom_boundary.cpp
   src/mesh_edges.cpp
   src/spatial_order.cpp
+  src/uncached_fill.cpp
   src/surface_samples.cpp
   src/aabb_tree.cpp
   src/aabb_queries.cpp

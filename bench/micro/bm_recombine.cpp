@@ -1,6 +1,6 @@
 // Micro-benchmarks of stage 3b on lattice T' meshes (every cube split into the 6 Kuhn tets, as
-// TetGen splits PGP's grid cubes): template matching and the vertex-locked greedy selection, by
-// tet count and thread count.
+// TetGen splits PGP's grid cubes): template matching and the greedy selection in lanes, by tet
+// count and thread count.
 #include <benchmark/benchmark.h>
 #include <oneapi/tbb/global_control.h>
 
@@ -40,14 +40,17 @@ void BM_Selection(benchmark::State& state) {
   const auto cands = kernels::match_candidates(m, build_tet_adjacency(m), {});
   oneapi::tbb::global_control c(oneapi::tbb::global_control::max_allowed_parallelism, state.range(1));
   std::size_t selected = 0;
+  kernels::SelectionStats st;
   for (auto _ : state) {
-    const auto s = kernels::select_parallel(m.num_vertices(), cands);
+    const auto s = kernels::select_parallel(m.num_vertices(), cands, {}, &st);
     selected = 0;
     for (auto x : s) selected += x;
   }
   state.SetItemsProcessed(state.iterations() * cands.size());
   state.counters["candidates"] = double(cands.size());
   state.counters["selected"] = double(selected);
+  state.counters["lanes"] = double(st.lanes);
+  state.counters["boundary"] = double(st.boundary_candidates);
 }
 
 void sizes(benchmark::internal::Benchmark* b) {

@@ -110,6 +110,12 @@ bool is_morton_ordered(const TetMesh& mesh) {
   return non_decreasing(vertex_keys(mesh, code)) && non_decreasing(tet_keys(mesh, code));
 }
 
+std::vector<index_t> morton_vertex_rank(const TetMesh& mesh) {
+  const std::vector<std::uint64_t> key = vertex_keys(mesh, MortonCoder(bounding_box(mesh.points)));
+  if (non_decreasing(key)) return {};
+  return rank_by_key(key);
+}
+
 MortonRenumbering renumber_along_morton(const TetMesh& mesh) {
   MortonRenumbering m;
   const std::size_t nv = mesh.points.size(), nt = mesh.tets.size();

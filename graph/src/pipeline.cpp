@@ -279,6 +279,7 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
   });
   flow::function_node<CandidatesMsg, SelectionMsg> selection(g, serial, [&](CandidatesMsg) {
     run.timed(Stage::Selection, [&] {
+      // T' is numbered along the Morton curve (above): the vertex numbers are the lanes' ranks.
       run.selected = kernels::select_parallel(out.tprime.mesh.num_vertices(), run.candidates);
       out.selected = 0;
       for (auto s : run.selected) out.selected += s;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/recombine/templates.h"
 
@@ -19,7 +20,9 @@ RecombineStage run_recombine_stage(const std::filesystem::path& input, const Rec
   const auto candidates = kernels::match_candidates(s.input.mesh, adj, options.params);
   s.seconds_matching = since(t);
   t = clock::now();
-  const auto selected = kernels::select_parallel(s.input.mesh.num_vertices(), candidates);
+  // The selection's lanes are intervals along a space-filling curve: a file's numbering need not be one.
+  const std::vector<index_t> rank = morton_vertex_rank(s.input.mesh);
+  const auto selected = kernels::select_parallel(s.input.mesh.num_vertices(), candidates, rank);
   s.seconds_selection = since(t);
   t = clock::now();
   s.result = kernels::assemble_hexdom(s.input.mesh, candidates, selected);

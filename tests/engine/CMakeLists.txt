@@ -14,7 +14,7 @@ hexflow_add_test(test_engine
   test_io_errors.cpp
   test_medit_parallel.cpp
   test_spatial_order.cpp
-  test_lockstep.cpp
+  test_lanes.cpp
   test_io_conventions.cpp
 )
 target_link_libraries(test_engine PRIVATE hexflow::datasets)

@@ -1,12 +1,14 @@
 // Compatibility rules (paper Sec. 3.2.4) and the greedy selection: parallel == sequential.
 #include <gtest/gtest.h>
 #include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
 #include <random>
 
 #include "grid_generator.h"
 #include "hexflow/datasets/structured_grid.h"
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
@@ -316,6 +318,54 @@ TEST(RecombineSelection, CrowdedVertexOverflowsItsRow) {
   }
 }
 
+// The same crowded vertex, now shared by two lanes: the rank puts vertex 0 between the two
+// halves of the other vertices, and the fan's hexes alternate between them, so both lanes add
+// cells at vertex 0 at once (claimed entries, then the overflow under its lock). Disjoint hexes
+// on either side fill the lanes.
+TEST(RecombineSelection, CrowdedVertexSharedByLanes) {
+  constexpr index_t kFan = 70, kPad = 1200;
+  std::vector<Candidate> cands;
+  index_t next_vertex = 1, next_tet = 0;
+  std::vector<index_t> low, high;  // vertices by side of vertex 0 along the rank
+  auto fresh_hex = [&](std::array<index_t, 8> corners, double error, bool on_low_side) {
+    for (auto& v : corners)
+      if (v == kInvalid) {
+        v = next_vertex++;
+        (on_low_side ? low : high).push_back(v);
+      }
+    Candidate c = hex(corners, next_tet);
+    next_tet += 5;
+    c.error = error;
+    return c;
+  };
+  constexpr index_t X = kInvalid;
+  for (index_t k = 0; k < kFan; ++k) cands.push_back(fresh_hex({0, X, X, X, X, X, X, X}, k, k % 2 == 0));
+  const std::array<index_t, 8> seventh = cands[7].corners;
+  cands.push_back(fresh_hex({0, seventh[1], seventh[2], X, X, X, X, X}, kFan, true));
+  cands.push_back(fresh_hex({0, X, X, X, X, X, X, X}, kFan + 1, false));
+  for (index_t k = 0; k < kPad; ++k) cands.push_back(fresh_hex({X, X, X, X, X, X, X, X}, 100 + k, k % 2 == 0));
+  std::sort(cands.begin(), cands.end(), kernels::precedes);
+  std::vector<index_t> rank(next_vertex);
+  index_t r = 0;
+  for (index_t v : low) rank[v] = r++;
+  rank[0] = r++;
+  for (index_t v : high) rank[v] = r++;
+  const auto seq = kernels::select_sequential(next_vertex, cands);
+  std::size_t rejected = 0;
+  for (auto x : seq) rejected += x ? 0 : 1;
+  ASSERT_EQ(rejected, 1u);
+  for (int round = 0; round < 20; ++round) {  // the two lanes race at vertex 0 differently each time
+    oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, 2);
+    oneapi::tbb::task_arena two(2);
+    two.execute([&] {
+      kernels::SelectionStats st;
+      EXPECT_EQ(kernels::select_parallel(next_vertex, cands, rank, &st), seq);
+      EXPECT_EQ(st.lanes, 2u);
+      EXPECT_GE(st.shared_vertices, 1u);
+    });
+  }
+}
+
 TEST(RecombineSelection, ParallelEqualsSequentialAtAnyThreadCount) {
   kernels::RecombineParams p;
   p.max_angle_deviation_deg = 80;
@@ -339,6 +389,74 @@ TEST(RecombineSelection, ParallelEqualsSequentialAtAnyThreadCount) {
         ASSERT_EQ(again[i].error, cands[i].error);
       }
     }
+  }
+}
+
+// The lanes: at 2 threads the candidates are cut into 2 lanes that meet at shared vertices; at 8
+// (an arena of 8 threads on however many cores) into 8, whose scheduler then runs more lanes than
+// cores. Either way the selection equals the sequential one.
+TEST(RecombineSelection, LanesMeetAtSharedVerticesAndAgreeWithSequential) {
+  kernels::RecombineParams p;
+  p.max_angle_deviation_deg = 80;
+  p.min_scaled_jacobian = 0.0;
+  const TetMesh mesh = random_inputs().front();
+  const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
+  const auto seq = kernels::select_sequential(mesh.num_vertices(), cands);
+  for (int threads : {2, 8}) {
+    oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    oneapi::tbb::task_arena arena(threads);
+    arena.execute([&] {
+      kernels::SelectionStats st;
+      EXPECT_EQ(kernels::select_parallel(mesh.num_vertices(), cands, {}, &st), seq) << threads << " threads";
+      EXPECT_EQ(st.lanes, std::min<std::size_t>(threads, cands.size() / 512));  // 512: the fewest a lane gets
+      EXPECT_GE(st.lanes, 2u);
+      EXPECT_GT(st.shared_vertices, 0u);
+      EXPECT_GT(st.boundary_candidates, 0u);
+      if (threads == 2) {  // at 7-8 lanes this small mesh is all boundary
+        EXPECT_LT(st.boundary_candidates, cands.size());
+      }
+      EXPECT_GE(st.shared_list_entries, st.shared_vertices);
+    });
+  }
+  oneapi::tbb::task_arena one(1);
+  one.execute([&] {
+    kernels::SelectionStats st;
+    EXPECT_EQ(kernels::select_parallel(mesh.num_vertices(), cands, {}, &st), seq);
+    EXPECT_EQ(st.lanes, 1u);
+  });
+}
+
+// A mesh whose vertex numbers follow no curve (shuffled): lanes cut by the numbers are spread all
+// over it and meet nearly everywhere, lanes cut by the Morton rank are pieces of it; both select
+// what the sequential selection does, and the rank makes far fewer shared vertices.
+TEST(RecombineSelection, ShuffledNumberingWithAndWithoutRank) {
+  TetMesh mesh = datasets::make_structured_grid(14, 12, 10);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.15, 0.15);
+  for (auto& x : mesh.points) x += Vec3(u(rng), u(rng), u(rng));
+  const kernels::RecombineParams p;
+  std::vector<index_t> to(mesh.num_vertices());
+  for (index_t v = 0; v < to.size(); ++v) to[v] = v;
+  std::shuffle(to.begin(), to.end(), std::mt19937(17));
+  TetMesh shuffled;
+  shuffled.points.resize(mesh.points.size());
+  for (index_t v = 0; v < to.size(); ++v) shuffled.points[to[v]] = mesh.points[v];
+  for (const Tet& t : mesh.tets) shuffled.tets.push_back({to[t[0]], to[t[1]], to[t[2]], to[t[3]]});
+  const auto cands = kernels::match_candidates(shuffled, build_tet_adjacency(shuffled), p);
+  const auto seq = kernels::select_sequential(shuffled.num_vertices(), cands);
+  const std::vector<index_t> rank = morton_vertex_rank(shuffled);
+  ASSERT_EQ(rank.size(), shuffled.num_vertices());
+  EXPECT_TRUE(morton_vertex_rank(renumber_along_morton(shuffled).mesh).empty());
+  for (int threads : {2, 4}) {
+    oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    oneapi::tbb::task_arena arena(threads);
+    arena.execute([&] {
+      kernels::SelectionStats by_number, by_rank;
+      EXPECT_EQ(kernels::select_parallel(shuffled.num_vertices(), cands, {}, &by_number), seq);
+      EXPECT_EQ(kernels::select_parallel(shuffled.num_vertices(), cands, rank, &by_rank), seq);
+      EXPECT_EQ(by_rank.lanes, static_cast<std::size_t>(threads));
+      EXPECT_LT(2 * by_rank.shared_vertices, by_number.shared_vertices) << threads << " threads: " << by_rank.shared_vertices << " against " << by_number.shared_vertices;
+    });
   }
 }
 

@@ -1,10 +1,10 @@
 # The parallel kernels' tests under ThreadSanitizer (HEXFLOW_SANITIZE=thread, oneTBB itself
 # built with TSan: scripts/build-tbb-tsan.sh): CSR assembly and CG, the concurrent spatial hash
 # and the extraction, CGMN's colour-parallel sweeps in the curl correction, template matching
-# and the vertex-locked selection (and the lockstep loop it runs on). The same test sources
+# and the selection in lanes (and the lane scheduler it runs on). The same test sources
 # as the other passes, gathered into one executable that needs no pipeline and no CLI.
 hexflow_add_test(test_tsan_kernels
-  ../engine/test_lockstep.cpp
+  ../engine/test_lanes.cpp
   ../kernels/test_sparse.cpp
   ../kernels/test_cgmn.cpp
   ../pointset/test_curl_correction.cpp

@@ -6,6 +6,7 @@
 
 #include "hexflow/engine/errors.h"
 #include "hexflow/engine/parallel.h"
+#include "hexflow/engine/spatial_order.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
 
@@ -89,7 +90,8 @@ RecombineResult assemble_hexdom(const TetMesh& mesh, std::span<const Candidate> 
 RecombineResult recombine(const TetMesh& mesh, const RecombineParams& params) {
   const TetAdjacency adj = build_tet_adjacency(mesh);
   const CandidateList cands = match_candidates(mesh, adj, params);
-  const std::vector<std::uint8_t> sel = select_parallel(mesh.num_vertices(), cands);
+  const std::vector<index_t> rank = morton_vertex_rank(mesh);  // the selection's lanes follow it
+  const std::vector<std::uint8_t> sel = select_parallel(mesh.num_vertices(), cands, rank);
   return assemble_hexdom(mesh, cands, sel);
 }
 

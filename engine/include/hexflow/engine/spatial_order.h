@@ -45,4 +45,8 @@ MortonRenumbering renumber_along_morton(const TetMesh& mesh);
 /// wants a Morton-numbered mesh can then read this one instead of a copy.
 bool is_morton_ordered(const TetMesh& mesh);
 
+/// Each vertex's place along the Morton curve of the mesh's box (ties by number); empty when that
+/// is its number already (a mesh numbered along the curve), so that a caller can pass it on as is.
+std::vector<index_t> morton_vertex_rank(const TetMesh& mesh);
+
 }  // namespace hexflow

@@ -81,13 +81,24 @@ bool incompatible(const Candidate& a, const Candidate& b);
 /// per candidate.
 std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<const Candidate> sorted);
 
-/// The same selection computed in parallel with per-vertex reservations (docs Sec. 9.4 variant B):
-/// a candidate is accepted only once every preceding candidate sharing a vertex is decided, and
-/// rejected either then or as soon as an accepted cell owning one of its tets or slivers
-/// conflicts with it (that cell precedes it), so the result equals select_sequential at any
-/// thread count. The same precondition: a shared core tet then conflicts without a look at the
-/// owner (rule 1, with the four shared corners the precondition gives).
-std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted);
+/// How select_parallel cut the work: lanes (1: the candidates one after the other), the vertices
+/// where lanes meet, the candidates with a corner there, and the entries of those vertices' lists.
+struct SelectionStats {
+  std::size_t lanes = 1, shared_vertices = 0, boundary_candidates = 0, shared_list_entries = 0;
+};
+
+/// The same selection computed in parallel (docs Sec. 9.4): the vertices are cut into one interval
+/// per thread along a space-filling curve (`vertex_rank`: each vertex's place on it; empty when
+/// the vertex numbers are that place, as in a mesh numbered along the Morton curve), each lane
+/// decides its own candidates in order, and where lanes meet a candidate waits only for the
+/// earlier candidates of other lanes that are incompatible with it. A candidate is rejected as
+/// soon as an accepted cell owning one of its tets or slivers conflicts with it (that cell
+/// precedes it). So the result equals select_sequential at any thread count, with any rank (a
+/// rank that is not spatial costs time, never correctness). The same precondition: a shared core
+/// tet then conflicts without a look at the owner (rule 1, with the four shared corners the
+/// precondition gives).
+std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted,
+                                          std::span<const index_t> vertex_rank = {}, SelectionStats* stats = nullptr);
 
 struct RecombineStats {
   std::array<std::size_t, 4> cells{};       ///< indexed by CellType
