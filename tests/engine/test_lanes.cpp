@@ -77,21 +77,27 @@ TEST(Lanes, MoreLanesThanCores) {
   eight.execute([&] { EXPECT_EQ(run_ring(8, 3000, 256), 0); });
 }
 
+// Lane 0 throws; the others wait on it (spinning while it runs, blocked on it when it does not)
+// until it fails. On one thread, on two, and with more lanes than threads.
 TEST(Lanes, ThrowingLaneStopsTheOthers) {
-  for (std::size_t lanes : {1, 2, 4}) {
-    std::atomic<std::size_t> progress{0};
-    EXPECT_THROW(run_lanes(lanes,
-                           [&](std::size_t p, const LaneContext& ctx) -> LaneStop {
-                             if (p == 0) {
-                               while (progress.fetch_add(1) < 100) hexflow::detail::pause_once();
-                               throw std::runtime_error("lane 0");
-                             }
-                             // The others wait for lane 0 forever, unless it fails.
-                             while (!ctx.failed()) hexflow::detail::pause_once();
-                             return {false, 0};
-                           }),
-                 std::runtime_error)
-        << lanes << " lanes";
+  for (int threads : {1, 2, 3}) {
+    oneapi::tbb::task_arena arena(threads);
+    arena.execute([&] {
+      for (std::size_t lanes : {1, 2, 4}) {
+        std::atomic<std::size_t> progress{0};
+        EXPECT_THROW(run_lanes(lanes,
+                               [&](std::size_t p, const LaneContext& ctx) -> LaneStop {
+                                 if (p == 0) {
+                                   while (progress.fetch_add(1) < 100) hexflow::detail::pause_once();
+                                   throw std::runtime_error("lane 0");
+                                 }
+                                 while (!ctx.failed() && ctx.running(0)) hexflow::detail::pause_once();
+                                 return {false, 0};
+                               }),
+                     std::runtime_error)
+            << lanes << " lanes on " << threads << " threads";
+      }
+    });
   }
 }
 

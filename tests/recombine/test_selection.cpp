@@ -8,11 +8,13 @@
 
 #include "grid_generator.h"
 #include "hexflow/datasets/structured_grid.h"
+#include "hexflow/engine/errors.h"
 #include "hexflow/engine/spatial_order.h"
 #include "hexflow/engine/tet_adjacency.h"
 #include "hexflow/kernels/recombine/recombine.h"
 #include "hexflow/kernels/recombine/templates.h"
 #include "recombine/detail/cell_shape.h"
+#include "recombine/detail/selection_lanes.h"
 
 namespace hexflow {
 namespace {
@@ -286,7 +288,7 @@ TEST(RecombineCompatibility, ShapesTestEqualsTheFullTestWithoutSharedTets) {
   EXPECT_GT(conflicts, pairs / 20);
 }
 
-// A vertex crowded with accepted cells (70 hexes around one corner: the row's line holds 15, the
+// A vertex crowded with accepted cells (70 hexes around one corner: the row's line holds 16, the
 // rest overflow, and a candidate there meets more than the small counting table takes): a later
 // hex with three corners on a quad of one of them conflicts (rule 4), one meeting them all at
 // that corner only does not.
@@ -424,6 +426,41 @@ TEST(RecombineSelection, LanesMeetAtSharedVerticesAndAgreeWithSequential) {
     EXPECT_EQ(kernels::select_parallel(mesh.num_vertices(), cands, {}, &st), seq);
     EXPECT_EQ(st.lanes, 1u);
   });
+}
+
+// Lane counts chosen here, not by the threads: 8 lanes on one thread (every wait blocks and hands
+// the thread to the lane waited on) and on an arena of 3; and lanes left empty by a rank that puts
+// every vertex any candidate uses in the first hundredth of the range.
+TEST(RecombineSelection, AnyLaneCountOnAnyThreads) {
+  kernels::RecombineParams p;
+  p.max_angle_deviation_deg = 80;
+  p.min_scaled_jacobian = 0.0;
+  const TetMesh mesh = random_inputs()[1];
+  const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
+  const index_t nv = mesh.num_vertices();
+  const auto seq = kernels::select_sequential(nv, cands);
+  for (int threads : {1, 3}) {
+    oneapi::tbb::task_arena arena(threads);
+    arena.execute([&] {
+      for (std::size_t lanes : {2, 5, 8}) {
+        kernels::SelectionStats st;
+        EXPECT_EQ(kernels::detail::select_in_lanes(nv, cands, {}, lanes, &st), seq) << lanes << " lanes on " << threads;
+        EXPECT_EQ(st.lanes, lanes);
+        EXPECT_GT(st.boundary_candidates, 0u);
+      }
+    });
+  }
+  // 1100 x the vertices, numbered (and ranked) first: all candidates fall in the first of the
+  // rank's 1024 buckets, so one lane gets them all and three get none.
+  const auto many = static_cast<index_t>(1100 * std::size_t{nv});
+  kernels::SelectionStats st;
+  EXPECT_EQ(kernels::detail::select_in_lanes(many, cands, {}, 4, &st), seq);
+  EXPECT_EQ(st.lanes, 4u);
+  EXPECT_EQ(st.boundary_candidates, 0u);
+  // A rank out of range is refused, not read past its tables.
+  std::vector<index_t> bad(nv);
+  for (index_t v = 0; v < nv; ++v) bad[v] = 2 * v;
+  EXPECT_THROW(kernels::detail::select_in_lanes(nv, cands, bad, 2, nullptr), InternalError);
 }
 
 // A mesh whose vertex numbers follow no curve (shuffled): lanes cut by the numbers are spread all

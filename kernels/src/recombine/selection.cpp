@@ -77,14 +77,20 @@ std::vector<std::uint8_t> select_sequential(index_t num_vertices, std::span<cons
 
 std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted,
                                           std::span<const index_t> vertex_rank, SelectionStats* stats) {
-  const std::size_t n = sorted.size();
-  HEXFLOW_ASSERT(n < kInvalid);
-  HEXFLOW_ASSERT(vertex_rank.empty() || vertex_rank.size() == num_vertices);
   // One lane per thread that may take part (the arena's and the global limit's).
   const std::size_t threads = std::min<std::size_t>(
       static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency()),
       oneapi::tbb::global_control::active_value(oneapi::tbb::global_control::max_allowed_parallelism));
-  const std::size_t num_lanes = std::clamp<std::size_t>(std::min(threads, n / kMinLaneCandidates), 1, 64);
+  const std::size_t num_lanes = std::clamp<std::size_t>(std::min(threads, sorted.size() / kMinLaneCandidates), 1, 64);
+  return detail::select_in_lanes(num_vertices, sorted, vertex_rank, num_lanes, stats);
+}
+
+std::vector<std::uint8_t> detail::select_in_lanes(index_t num_vertices, std::span<const Candidate> sorted,
+                                                  std::span<const index_t> vertex_rank, std::size_t num_lanes,
+                                                  SelectionStats* stats) {
+  const std::size_t n = sorted.size();
+  HEXFLOW_ASSERT(n < kInvalid && num_lanes >= 1 && num_lanes <= 64);
+  HEXFLOW_ASSERT(vertex_rank.empty() || vertex_rank.size() == num_vertices);
   if (stats) *stats = SelectionStats{num_lanes, 0, 0, 0};
   std::vector<std::uint8_t> selected(n, 0);
   if (num_lanes == 1 || num_vertices == 0) {
@@ -133,6 +139,10 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   };
   std::vector<Cursor> cursors(num_lanes);
   for (Cursor& c : cursors) c.seen.assign(num_lanes, 0);
+  auto publish = [&](std::size_t p, Cursor& cur, std::size_t next) {
+    cur.published = static_cast<index_t>(next);
+    published[p].next.store(cur.published, std::memory_order_release);
+  };
 
   // Whether every earlier candidate of another lane that is incompatible with boundary candidate h
   // of lane p is decided; if not (after spinning a while, or at once when no thread runs that
@@ -158,6 +168,9 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
         for (int spins = 0;; ++spins) {
           cur.seen[q] = published[q].next.load(std::memory_order_acquire);
           if (g < cur.seen[q]) break;
+          // Waited on in turn (for a candidate before h, so decided): answer at once, or both
+          // lanes would spin their whole budget.
+          if (wanted[p].next.load(std::memory_order_relaxed) > cur.published) publish(p, cur, h);
           if (spins >= kSpins || !ctx.running(q) || ctx.failed()) {
             blocker = q;
             return false;
@@ -171,10 +184,6 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
   auto run = [&](std::size_t p, const LaneContext& ctx) -> LaneStop {
     Cursor& cur = cursors[p];
     const std::uint64_t* mine = lp.members.data() + p * lp.words;
-    auto publish = [&](std::size_t next) {
-      cur.published = static_cast<index_t>(next);
-      published[p].next.store(cur.published, std::memory_order_release);
-    };
     auto decide = [&](index_t h) {
       if (cells.sunk_by_owner(h) || cells.conflicts(h)) return;
       cells.accept(h, p);
@@ -188,7 +197,7 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
         if (!(lp.boundary[w] >> (h & 63) & 1)) {
           decide(hh);
           if (++cur.since_publish == kPublishEvery) {
-            publish(h + 1);
+            publish(p, cur, h + 1);
             cur.since_publish = 0;
           }
           continue;
@@ -198,20 +207,20 @@ std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const 
           std::size_t blocker = 0;
           if (!earlier_decided(p, hh, cur, ctx, blocker)) {
             cur.h = h;
-            publish(h);
+            publish(p, cur, h);
             return {false, blocker};
           }
           decide(hh);
         }
         // A waiting lane waits for a boundary candidate: right after one, see whether it is here.
         if (wanted[p].next.load(std::memory_order_relaxed) > cur.published) {
-          publish(h + 1);
+          publish(p, cur, h + 1);
           cur.since_publish = 0;
         }
       }
     }
     cur.h = n;
-    publish(n);
+    publish(p, cur, n);
     return {true, 0};
   };
   run_lanes(num_lanes, run);

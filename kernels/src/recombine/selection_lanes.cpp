@@ -28,20 +28,26 @@ LanePartition partition_into_lanes(index_t num_vertices, std::span<const Candida
   HEXFLOW_ASSERT(vertex_rank.empty() || vertex_rank.size() == nv);
   LanePartition lp;
   lp.num_lanes = K;
-  auto rank = [&](index_t v) -> std::uint64_t { return vertex_rank.empty() ? v : vertex_rank[v]; };
-  auto bucket = [&](index_t v) { return static_cast<std::size_t>(rank(v) * kBuckets / nv); };
-  auto key_corner = [&](const Candidate& c) {
-    index_t best = c.corners[0];
-    for (int k = 1; k < num_corners(c.type); ++k)
-      if (rank(c.corners[static_cast<std::size_t>(k)]) < rank(best)) best = c.corners[static_cast<std::size_t>(k)];
-    return best;
+  // Each vertex's bucket: an interval of the rank (checked: a rank is a place among the vertices).
+  std::vector<std::uint16_t> bucket(nv);
+  oneapi::tbb::parallel_for(Range(0, nv, 16384), [&](const Range& r) {
+    for (std::size_t v = r.begin(); v != r.end(); ++v) {
+      const std::uint64_t rank = vertex_rank.empty() ? v : vertex_rank[v];
+      HEXFLOW_ASSERT(rank < nv);
+      bucket[v] = static_cast<std::uint16_t>(rank * kBuckets / nv);
+    }
+  });
+  // The cuts: bucket intervals of about equal candidate counts, from a sample of the candidates'
+  // keys (the smallest bucket of their corners: that of their corner of smallest rank).
+  auto key_bucket = [&](const Candidate& c) {
+    std::uint16_t b = bucket[c.corners[0]];
+    for (int k = 1; k < num_corners(c.type); ++k) b = std::min(b, bucket[c.corners[static_cast<std::size_t>(k)]]);
+    return b;
   };
-
-  // The cuts: rank intervals of about equal candidate counts, from a sample of the keys.
   std::array<std::size_t, kBuckets> hist{};
   const std::size_t step = std::max<std::size_t>(1, n / kSamples);
   std::size_t samples = 0;
-  for (std::size_t h = 0; h < n; h += step, ++samples) ++hist[bucket(key_corner(sorted[h]))];
+  for (std::size_t h = 0; h < n; h += step, ++samples) ++hist[key_bucket(sorted[h])];
   std::array<std::uint8_t, kBuckets> part_of_bucket{};
   for (std::size_t b = 0, p = 0, acc = 0; b < kBuckets; ++b) {
     part_of_bucket[b] = static_cast<std::uint8_t>(p);
@@ -51,7 +57,7 @@ LanePartition partition_into_lanes(index_t num_vertices, std::span<const Candida
   // Each vertex's lane; a candidate's is its smallest corner's (the lanes are rank intervals in order).
   std::vector<std::uint8_t> part(nv);
   oneapi::tbb::parallel_for(Range(0, nv, 16384), [&](const Range& r) {
-    for (std::size_t v = r.begin(); v != r.end(); ++v) part[v] = part_of_bucket[bucket(static_cast<index_t>(v))];
+    for (std::size_t v = r.begin(); v != r.end(); ++v) part[v] = part_of_bucket[bucket[v]];
   });
 
   // Lanes, and the shared vertices: the corners of a crossing candidate outside its own lane.
@@ -75,6 +81,10 @@ LanePartition partition_into_lanes(index_t num_vertices, std::span<const Candida
       for (std::size_t h = 64 * w; h < std::min(n, 64 * w + 64); ++h) {
         const Candidate& c = sorted[h];
         const int nc = num_corners(c.type);
+        for (int k = 0; k < nc; ++k) {  // the preconditions (recombine.h), where checks are cheap
+          HEXFLOW_DEBUG_ASSERT(c.corners[static_cast<std::size_t>(k)] < nv);
+          for (int j = 0; j < k; ++j) HEXFLOW_DEBUG_ASSERT(c.corners[static_cast<std::size_t>(j)] != c.corners[static_cast<std::size_t>(k)]);
+        }
         std::uint8_t p = part[c.corners[0]];
         bool crossing = false;
         for (int k = 1; k < nc; ++k) {

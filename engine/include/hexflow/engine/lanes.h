@@ -54,8 +54,9 @@ class LaneContext {
 /// position) until it finishes or must wait on another lane, and returns which. A lane is run by
 /// one thread at a time, and whatever one run wrote is visible to the next run of that lane on
 /// another thread (the claim is an acquire, the release a release). A thread whose lane blocks
-/// releases it and takes up first the lane it waits on, then any lane no thread runs, then its
-/// own again; so with fewer threads than lanes (a busy pool, one thread) every lane still runs,
+/// releases it and takes up first the lane it waits on, then the first lane no thread runs,
+/// counting from its task's own (the blocked one among them); so with fewer threads than lanes (a
+/// busy pool, one thread) every lane still runs,
 /// and run() must publish its progress before it returns a block. Deadlock-free when, of the
 /// unfinished lanes, one can always go on without waiting (the greedy selection: the lane with the
 /// smallest next candidate). A throwing run stops the others; the exception reaches the caller.
@@ -72,16 +73,24 @@ void run_lanes(std::size_t num_lanes, Run&& run) {
            ctx.state_[lane].value.compare_exchange_strong(expected, LaneContext::kClaimed, std::memory_order_acq_rel);
   };
   auto worker = [&](std::size_t home) {
-    std::size_t want = home;
+    std::size_t want = home, last = num_lanes;
+    // idle: how many times in a row this thread found nothing to run, or only the lane that had
+    // just blocked: then it yields, so that the lane waited on gets the core (more threads than
+    // cores).
     for (int idle = 0; finished.load(std::memory_order_acquire) < num_lanes && !ctx.failed();) {
       std::size_t lane = num_lanes;
       if (claim(want)) lane = want;
       for (std::size_t k = 0; lane == num_lanes && k < num_lanes; ++k)
         if (claim((home + k) % num_lanes)) lane = (home + k) % num_lanes;
-      if (lane == num_lanes) {  // every unfinished lane runs elsewhere
+      if (lane == num_lanes || lane == last) {
         if (++idle < 64) detail::pause_once();
         else std::this_thread::yield();
+      } else {
+        idle = 0;
+      }
+      if (lane == num_lanes) {  // every unfinished lane runs elsewhere
         want = home;
+        last = num_lanes;
         continue;
       }
       LaneStop stop;
@@ -96,14 +105,13 @@ void run_lanes(std::size_t num_lanes, Run&& run) {
         ctx.state_[lane].value.store(LaneContext::kFinished, std::memory_order_release);
         finished.fetch_add(1, std::memory_order_acq_rel);
         want = home;
-        idle = 0;
+        last = num_lanes;
         continue;
       }
       HEXFLOW_ASSERT(stop.on < num_lanes && stop.on != lane);
       ctx.state_[lane].value.store(LaneContext::kFree, std::memory_order_release);
-      // Blocked again and again with nothing else to run: let the lane it waits on have the core.
-      if (++idle >= 64) std::this_thread::yield();
       want = stop.on;
+      last = lane;
     }
   };
   if (num_lanes == 1) {

@@ -52,6 +52,12 @@ inline std::size_t accept_bound(std::size_t num_candidates, std::size_t num_tets
   return min_core >= 2 ? std::min(num_candidates, num_tets / min_core + 1) : num_candidates;
 }
 
+/// select_parallel with exactly `num_lanes` lanes (1: the candidates one after the other), however
+/// many threads run them: select_parallel picks one lane per thread, tests pick their own.
+std::vector<std::uint8_t> select_in_lanes(index_t num_vertices, std::span<const Candidate> sorted,
+                                          std::span<const index_t> vertex_rank, std::size_t num_lanes,
+                                          SelectionStats* stats);
+
 /// `vertex_rank`: each vertex's place along a space-filling curve; empty when the vertex numbers
 /// are such a place (a mesh numbered along one). Deterministic for a given lane count.
 LanePartition partition_into_lanes(index_t num_vertices, std::span<const Candidate> sorted,

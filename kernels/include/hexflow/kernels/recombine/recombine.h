@@ -88,15 +88,17 @@ struct SelectionStats {
 };
 
 /// The same selection computed in parallel (docs Sec. 9.4): the vertices are cut into one interval
-/// per thread along a space-filling curve (`vertex_rank`: each vertex's place on it; empty when
-/// the vertex numbers are that place, as in a mesh numbered along the Morton curve), each lane
-/// decides its own candidates in order, and where lanes meet a candidate waits only for the
+/// per thread (at most 64, with 512 candidates each at least) along a space-filling curve
+/// (`vertex_rank`: each vertex's place on it, a value in [0, num_vertices), ties allowed; empty
+/// when the vertex numbers are that place, as in a mesh numbered along the Morton curve), each
+/// lane decides its own candidates in order, and where lanes meet a candidate waits only for the
 /// earlier candidates of other lanes that are incompatible with it. A candidate is rejected as
 /// soon as an accepted cell owning one of its tets or slivers conflicts with it (that cell
 /// precedes it). So the result equals select_sequential at any thread count, with any rank (a
-/// rank that is not spatial costs time, never correctness). The same precondition: a shared core
-/// tet then conflicts without a look at the owner (rule 1, with the four shared corners the
-/// precondition gives).
+/// rank that is not spatial costs time, never correctness; one out of range is an InternalError).
+/// The same precondition, and corners below num_vertices and distinct within a candidate (true
+/// of matched ones; checked in debug builds): a shared core tet then conflicts without a look at
+/// the owner (rule 1, with the four shared corners the precondition gives).
 std::vector<std::uint8_t> select_parallel(index_t num_vertices, std::span<const Candidate> sorted,
                                           std::span<const index_t> vertex_rank = {}, SelectionStats* stats = nullptr);
 
