@@ -189,6 +189,25 @@ std::vector<TetMesh> random_inputs() {
   return out;
 }
 
+// Loose limits (sheared and folded candidates too): the meshes fill with conflicts.
+kernels::RecombineParams loose_params() {
+  kernels::RecombineParams p;
+  p.max_angle_deviation_deg = 80;
+  p.min_scaled_jacobian = 0.0;
+  return p;
+}
+
+// A mesh's candidates under loose limits, and the sequential selection of them.
+struct LooseSelection {
+  kernels::CandidateList cands;
+  std::vector<std::uint8_t> seq;
+};
+LooseSelection select_loose(const TetMesh& mesh) {
+  LooseSelection s{kernels::match_candidates(mesh, build_tet_adjacency(mesh), loose_params()), {}};
+  s.seq = kernels::select_sequential(mesh.num_vertices(), s.cands);
+  return s;
+}
+
 // C(H1, H2) spelled out rule by rule over vertex ids, as paper Sec. 3.2.4 states it: the
 // reference for incompatible(), which decides on masks of the shared corners.
 bool incompatible_reference(const Candidate& a, const Candidate& b) {
@@ -231,9 +250,7 @@ bool incompatible_reference(const Candidate& a, const Candidate& b) {
 // random extra face diagonals (sliver-carrying faces), all cell types mixed: f(a, b) for each.
 template <class F>
 void for_sampled_meeting_pairs(std::uint32_t seed, F&& f) {
-  kernels::RecombineParams p;
-  p.max_angle_deviation_deg = 80;
-  p.min_scaled_jacobian = 0.0;
+  const kernels::RecombineParams p = loose_params();
   std::mt19937 rng(seed);
   for (const TetMesh& mesh : random_inputs()) {
     auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
@@ -369,9 +386,7 @@ TEST(RecombineSelection, CrowdedVertexSharedByLanes) {
 }
 
 TEST(RecombineSelection, ParallelEqualsSequentialAtAnyThreadCount) {
-  kernels::RecombineParams p;
-  p.max_angle_deviation_deg = 80;
-  p.min_scaled_jacobian = 0.0;
+  const kernels::RecombineParams p = loose_params();
   for (const TetMesh& mesh : random_inputs()) {
     const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
     ASSERT_GT(cands.size(), mesh.tets.size() / 4);
@@ -398,12 +413,10 @@ TEST(RecombineSelection, ParallelEqualsSequentialAtAnyThreadCount) {
 // (an arena of 8 threads on however many cores) into 8, whose scheduler then runs more lanes than
 // cores. Either way the selection equals the sequential one.
 TEST(RecombineSelection, LanesMeetAtSharedVerticesAndAgreeWithSequential) {
-  kernels::RecombineParams p;
-  p.max_angle_deviation_deg = 80;
-  p.min_scaled_jacobian = 0.0;
   const TetMesh mesh = random_inputs().front();
-  const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
-  const auto seq = kernels::select_sequential(mesh.num_vertices(), cands);
+  const LooseSelection loose = select_loose(mesh);
+  const auto& cands = loose.cands;
+  const auto& seq = loose.seq;
   for (int threads : {2, 8}) {
     oneapi::tbb::global_control gc(oneapi::tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     oneapi::tbb::task_arena arena(threads);
@@ -429,16 +442,14 @@ TEST(RecombineSelection, LanesMeetAtSharedVerticesAndAgreeWithSequential) {
 }
 
 // Lane counts chosen here, not by the threads: 8 lanes on one thread (every wait blocks and hands
-// the thread to the lane waited on) and on an arena of 3; and lanes left empty by a rank that puts
-// every vertex any candidate uses in the first hundredth of the range.
+// the thread to the lane waited on) and on an arena of 3; and lanes left empty when every
+// candidate falls in the first bucket of the rank.
 TEST(RecombineSelection, AnyLaneCountOnAnyThreads) {
-  kernels::RecombineParams p;
-  p.max_angle_deviation_deg = 80;
-  p.min_scaled_jacobian = 0.0;
   const TetMesh mesh = random_inputs()[1];
-  const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
+  const LooseSelection loose = select_loose(mesh);
+  const auto& cands = loose.cands;
+  const auto& seq = loose.seq;
   const index_t nv = mesh.num_vertices();
-  const auto seq = kernels::select_sequential(nv, cands);
   for (int threads : {1, 3}) {
     oneapi::tbb::task_arena arena(threads);
     arena.execute([&] {
@@ -498,12 +509,7 @@ TEST(RecombineSelection, ShuffledNumberingWithAndWithoutRank) {
 }
 
 TEST(RecombineSelection, SelectedSetIsIndependentAndMaximal) {
-  kernels::RecombineParams p;
-  p.max_angle_deviation_deg = 80;
-  p.min_scaled_jacobian = 0.0;
-  const TetMesh mesh = random_inputs().front();
-  const auto cands = kernels::match_candidates(mesh, build_tet_adjacency(mesh), p);
-  const auto sel = kernels::select_sequential(mesh.num_vertices(), cands);
+  const auto [cands, sel] = select_loose(random_inputs().front());
   // Brute force over all pairs: selected ones are compatible, and each rejected candidate
   // conflicts with an earlier selected one (the greedy's defining property).
   for (std::size_t i = 0; i < cands.size(); ++i) {
