@@ -472,6 +472,7 @@ TEST(RecombineSelection, AnyLaneCountOnAnyThreads) {
   std::vector<index_t> bad(nv);
   for (index_t v = 0; v < nv; ++v) bad[v] = 2 * v;
   EXPECT_THROW(kernels::detail::select_in_lanes(nv, cands, bad, 2, nullptr), InternalError);
+  EXPECT_THROW(kernels::detail::select_in_lanes(nv, cands, bad, 1, nullptr), InternalError);
 }
 
 // A mesh whose vertex numbers follow no curve (shuffled): lanes cut by the numbers are spread all

@@ -91,6 +91,15 @@ std::vector<std::uint8_t> detail::select_in_lanes(index_t num_vertices, std::spa
   const std::size_t n = sorted.size();
   HEXFLOW_ASSERT(n < kInvalid && num_lanes >= 1 && num_lanes <= 64);
   HEXFLOW_ASSERT(vertex_rank.empty() || vertex_rank.size() == num_vertices);
+  // A rank out of range is refused at any lane count (the one-lane loop does not read it).
+  const bool ranks_in_range = oneapi::tbb::parallel_reduce(
+      oneapi::tbb::blocked_range<std::size_t>(0, vertex_rank.size(), kGrainCheap), true,
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r, bool ok) {
+        for (std::size_t v = r.begin(); ok && v != r.end(); ++v) ok = vertex_rank[v] < num_vertices;
+        return ok;
+      },
+      [](bool a, bool b) { return a && b; });
+  HEXFLOW_ASSERT(ranks_in_range);
   if (stats) *stats = SelectionStats{num_lanes, 0, 0, 0};
   std::vector<std::uint8_t> selected(n, 0);
   if (num_lanes == 1 || num_vertices == 0) {
