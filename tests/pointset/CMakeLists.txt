@@ -8,3 +8,5 @@ hexflow_add_test(test_pointset
   test_mesh_triangles.cpp
 )
 target_link_libraries(test_pointset PRIVATE hexflow::graph hexflow::datasets)
+# (kernels/src: the spatial hash's test reads its private cell-table header.)
+target_include_directories(test_pointset PRIVATE ${PROJECT_SOURCE_DIR}/kernels/src)

@@ -1,5 +1,5 @@
 # The parallel kernels' tests under ThreadSanitizer (HEXFLOW_SANITIZE=thread, oneTBB itself
-# built with TSan: scripts/build-tbb-tsan.sh): CSR assembly and CG, the concurrent spatial hash
+# built with TSan: scripts/build-tbb-tsan.sh): CSR assembly and CG, the spatial hash
 # and the extraction, CGMN's colour-parallel sweeps in the curl correction, template matching
 # and the selection in lanes (and the lane scheduler it runs on). The same test sources
 # as the other passes, gathered into one executable that needs no pipeline and no CLI.

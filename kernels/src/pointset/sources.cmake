@@ -5,6 +5,7 @@ set(HEXFLOW_POINTSET_SOURCES
   src/pointset/param_singularities.cpp
   src/pointset/curl_correction.cpp
   src/pointset/pgp.cpp
+  src/pointset/cell_table.cpp
   src/pointset/spatial_hash.cpp
   src/pointset/extraction.cpp
 )
