@@ -20,6 +20,7 @@ struct CornerTables {
   std::array<std::uint8_t, 6> quad{};                      // a quad's 4 corners
   std::array<std::array<std::uint8_t, 2>, 6> diag{};       // its diagonals v0-v2 (bit 0), v1-v3 (bit 1)
   std::array<std::array<std::int8_t, 8>, 8> diag_of{};     // (i, j) -> 2 q + bit when i-j is a quad diagonal, else -1
+  std::array<std::uint8_t, 8> quad_nbrs{};                 // corners on a common quad with corner i
 };
 
 CornerTables derive(CellType type) {
@@ -34,6 +35,7 @@ CornerTables derive(CellType type) {
   for (std::size_t q = 0; q < qf.size(); ++q) {
     const auto& f = qf[q];
     t.quad[q] = static_cast<std::uint8_t>((1u << f[0]) | (1u << f[1]) | (1u << f[2]) | (1u << f[3]));
+    for (const auto i : f) t.quad_nbrs[i] = static_cast<std::uint8_t>(t.quad_nbrs[i] | (t.quad[q] & ~(1u << i)));
     t.diag[q] = {static_cast<std::uint8_t>((1u << f[0]) | (1u << f[2])), static_cast<std::uint8_t>((1u << f[1]) | (1u << f[3]))};
     for (int b = 0; b < 2; ++b) {
       const auto i = f[static_cast<std::size_t>(b)], j = f[static_cast<std::size_t>(b + 2)];
@@ -119,6 +121,19 @@ bool diagonal_or_quad_conflict(const A& a, const B& b, const SharedCorners& s) {
   const auto& ba = s.ba;
   const std::uint32_t sa = s.sa;
   const CornerTables &ta = tables(a.type), &tb = tables(b.type);
+  if (s.count == 2) {
+    // Most pairs that get here (docs Sec. 9.2), decided on the one shared pair (i, j), (bi, bj):
+    // rule 2 as below; rules 3 and 4 when the pair is a diagonal of a quad of one cell and lies on
+    // a quad of the other (two corners of a quad are either its edge or its diagonal).
+    const int i = std::countr_zero(sa), j = std::countr_zero(sa & (sa - 1));
+    const int bi = ab[static_cast<std::size_t>(i)], bj = ab[static_cast<std::size_t>(j)];
+    const auto ui = static_cast<std::size_t>(i), ubi = static_cast<std::size_t>(bi);
+    if (((ta.edge_nbrs[ui] >> j) & 1u) && carries_diagonal(b, tb, bi, bj)) return true;
+    if (((tb.edge_nbrs[ubi] >> bj) & 1u) && carries_diagonal(a, ta, i, j)) return true;
+    const bool on_quad_a = (ta.quad_nbrs[ui] >> j) & 1u, on_quad_b = (tb.quad_nbrs[ubi] >> bj) & 1u;
+    return (on_quad_b && ta.diag_of[ui][static_cast<std::size_t>(j)] >= 0) ||
+           (on_quad_a && tb.diag_of[ubi][static_cast<std::size_t>(bj)] >= 0);
+  }
   // Rule 2: an edge of one cell is a face diagonal of the other; both its ends are shared.
   for (std::uint32_t m = sa; m != 0; m &= m - 1) {
     const int i = std::countr_zero(m);
