@@ -38,20 +38,16 @@ std::span<const index_t> corners_of(const Candidate& c) {
 // The number of tets the candidates name (core tets and face slivers) and the bound on the
 // accepted cells (the lanes' partition finds both in its own pass).
 std::pair<std::size_t, std::size_t> tets_and_accept_bound(std::span<const Candidate> sorted) {
-  struct TetRange {
-    std::size_t num_tets = 0, min_core = 8;
-  };
-  const TetRange tr = oneapi::tbb::parallel_reduce(
-      oneapi::tbb::blocked_range<std::size_t>(0, sorted.size(), kGrainCheap), TetRange{},
-      [&](const oneapi::tbb::blocked_range<std::size_t>& r, TetRange m) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          for (TetId t : sorted[i].tets) m.num_tets = t == kInvalid ? m.num_tets : std::max<std::size_t>(m.num_tets, std::size_t{t} + 1);
-          for (TetId t : sorted[i].slivers) m.num_tets = t == kInvalid ? m.num_tets : std::max<std::size_t>(m.num_tets, std::size_t{t} + 1);
-          m.min_core = std::min(m.min_core, detail::distinct_core_tets(sorted[i]));
-        }
+  const detail::TetRange tr = oneapi::tbb::parallel_reduce(
+      oneapi::tbb::blocked_range<std::size_t>(0, sorted.size(), kGrainCheap), detail::TetRange{},
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r, detail::TetRange m) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) m.add(sorted[i]);
         return m;
       },
-      [](TetRange a, TetRange b) { return TetRange{std::max(a.num_tets, b.num_tets), std::min(a.min_core, b.min_core)}; });
+      [](detail::TetRange a, const detail::TetRange& b) {
+        a.add(b);
+        return a;
+      });
   return {tr.num_tets, detail::accept_bound(sorted.size(), tr.num_tets, tr.min_core)};
 }
 

@@ -69,7 +69,7 @@ LanePartition partition_into_lanes(index_t num_vertices, std::span<const Candida
   // anyway; another one would cost as much as this one).
   struct Counts {
     std::array<std::size_t, kMaxLanes> size{};
-    std::size_t num_tets = 0, min_core = 8;
+    TetRange tets;
   };
   oneapi::tbb::combinable<Counts> counts;
   oneapi::tbb::parallel_for(Range(0, lp.words, 16), [&](const Range& r) {
@@ -93,9 +93,7 @@ LanePartition partition_into_lanes(index_t num_vertices, std::span<const Candida
           p = std::min(p, q);
         }
         lp.lane_of[h] = p;
-        for (TetId t : c.tets) cnt.num_tets = t == kInvalid ? cnt.num_tets : std::max<std::size_t>(cnt.num_tets, std::size_t{t} + 1);
-        for (TetId t : c.slivers) cnt.num_tets = t == kInvalid ? cnt.num_tets : std::max<std::size_t>(cnt.num_tets, std::size_t{t} + 1);
-        cnt.min_core = std::min(cnt.min_core, distinct_core_tets(c));
+        cnt.tets.add(c);
         bits[p] |= std::uint64_t{1} << (h & 63);
         ++size[p];
         if (!crossing) continue;
@@ -108,11 +106,13 @@ LanePartition partition_into_lanes(index_t num_vertices, std::span<const Candida
     }
   });
   lp.lane_size.assign(K, 0);
+  TetRange tets;
   counts.combine_each([&](const Counts& c) {
     for (std::size_t p = 0; p < K; ++p) lp.lane_size[p] += c.size[p];
-    lp.num_tets = std::max(lp.num_tets, c.num_tets);
-    lp.min_core = std::min(lp.min_core, c.min_core);
+    tets.add(c.tets);
   });
+  lp.num_tets = tets.num_tets;
+  lp.min_core = tets.min_core;
 
   // The candidates at each shared vertex.
   lp.shared_id.resize(nv);

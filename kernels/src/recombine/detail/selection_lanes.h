@@ -52,6 +52,21 @@ inline std::size_t accept_bound(std::size_t num_candidates, std::size_t num_tets
   return min_core >= 2 ? std::min(num_candidates, num_tets / min_core + 1) : num_candidates;
 }
 
+/// What the selection's tables are sized by, gathered over candidates: the tets they name (core
+/// tets and face slivers) and the fewest distinct core tets of one of them.
+struct TetRange {
+  std::size_t num_tets = 0, min_core = 8;
+  void add(const Candidate& c) {
+    for (TetId t : c.tets) num_tets = t == kInvalid ? num_tets : std::max<std::size_t>(num_tets, std::size_t{t} + 1);
+    for (TetId t : c.slivers) num_tets = t == kInvalid ? num_tets : std::max<std::size_t>(num_tets, std::size_t{t} + 1);
+    min_core = std::min(min_core, distinct_core_tets(c));
+  }
+  void add(const TetRange& o) {
+    num_tets = std::max(num_tets, o.num_tets);
+    min_core = std::min(min_core, o.min_core);
+  }
+};
+
 /// select_parallel with exactly `num_lanes` lanes (1: the candidates one after the other), however
 /// many threads run them: select_parallel picks one lane per thread, tests pick their own.
 std::vector<std::uint8_t> select_in_lanes(index_t num_vertices, std::span<const Candidate> sorted,
