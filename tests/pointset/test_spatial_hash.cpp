@@ -5,9 +5,11 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <array>
+#include <limits>
 #include <map>
 #include <random>
 
+#include "hexflow/engine/errors.h"
 #include "hexflow/kernels/pointset/spatial_hash.h"
 #include "pointset/cell_table.h"
 
@@ -203,6 +205,15 @@ TEST(Deduplicate, DistinctPointsStayDistinct) {
   const auto d = kernels::deduplicate_points(pts, 1e-3);
   EXPECT_EQ(d.kept.size(), pts.size());
   EXPECT_TRUE(kernels::deduplicate_points({}, 1e-3).kept.empty());
+}
+
+TEST(Deduplicate, RefusesAPointThatIsNotFinite) {
+  std::vector<Vec3> pts(5000, Vec3(1, 2, 3));
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i] += Vec3(0.1 * double(i % 17), 0.1 * double(i % 13), 0);
+  pts[4321].y() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(kernels::deduplicate_points(pts, 1e-3), InternalError);
+  pts[4321].y() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(kernels::deduplicate_points(pts, 1e-3), InternalError);
 }
 
 }  // namespace

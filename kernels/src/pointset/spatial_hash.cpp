@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -47,16 +48,22 @@ Deduplication deduplicate_points(std::span<const Vec3> points, double tolerance)
   cell = std::max(cell, extent.maxCoeff() / static_cast<double>(kMaxCell - 2));
   if (!(cell > 0)) cell = 1;  // all points coincide
   auto coordinate = [&](double x, int d) {
-    return static_cast<std::uint64_t>(
-        std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x - box.min[d]) / cell)), 0, kMaxCell - 1));
+    const double q = std::floor((x - box.min[d]) / cell);  // clamped before the cast: NaN goes to 0
+    return q >= 0 ? static_cast<std::uint64_t>(std::min(q, static_cast<double>(kMaxCell - 1))) : std::uint64_t{0};
   };
   NoInitVector<std::uint64_t> keys(n);  // every entry written below
+  std::atomic<bool> not_finite{false};
   oneapi::tbb::parallel_for(Range(0, n, kGrainCheap), [&](const Range& r) {
+    bool bad = false;
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const Vec3& p = points[i];
+      bad |= !std::isfinite(p[0] + p[1] + p[2]);
       keys[i] = detail::pack_cell(coordinate(p[0], 0), coordinate(p[1], 1), coordinate(p[2], 2));
     }
+    if (bad) not_finite.store(true, std::memory_order_relaxed);
   });
+  // A point that is not finite would land in a cell at random and merge with whatever is there.
+  if (not_finite.load()) throw InternalError("deduplicate_points: a point is not finite", std::source_location::current());
   std::uint64_t cells_per_axis[3];
   for (int d = 0; d < 3; ++d) cells_per_axis[d] = coordinate(box.max[d], d) + 1;
   const CellTable table(keys, detail::block_shift_for(cells_per_axis, static_cast<double>(n) / kPointsPerBlock));
