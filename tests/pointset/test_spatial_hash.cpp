@@ -214,6 +214,11 @@ TEST(Deduplicate, RefusesAPointThatIsNotFinite) {
   EXPECT_THROW(kernels::deduplicate_points(pts, 1e-3), InternalError);
   pts[4321].y() = std::numeric_limits<double>::infinity();
   EXPECT_THROW(kernels::deduplicate_points(pts, 1e-3), InternalError);
+  // Finite, though the sum of the coordinates is not.
+  const std::vector<Vec3> huge = {Vec3(1e308, 1e308, 0), Vec3(0, 0, 0), Vec3(0, 0, 0)};
+  const auto d = kernels::deduplicate_points(huge, 1e-3);
+  EXPECT_EQ(d.kept, (std::vector<std::uint32_t>{0, 1}));
+  EXPECT_EQ(d.representative, (std::vector<std::uint32_t>{0, 1, 1}));
 }
 
 }  // namespace

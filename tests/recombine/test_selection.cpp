@@ -4,6 +4,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
+#include <bit>
 #include <random>
 
 #include "grid_generator.h"
@@ -278,6 +279,40 @@ TEST(RecombineCompatibility, EqualsTheRuleByRuleReferenceOnAllMeetingPairs) {
   EXPECT_GT(pairs, 100000u);
   EXPECT_GT(conflicts, pairs / 10);
   EXPECT_LT(conflicts, pairs);
+}
+
+// Tets are no candidates of the matcher, but incompatible() takes them: a tet has edges (rule 2)
+// and no quads. Every tet on 2-4 corners of the unit hex (and new vertices), both orders, with the
+// hex's face diagonals carried in each way.
+TEST(RecombineCompatibility, TetsAgainstTheRuleByRuleReference) {
+  std::size_t cases = 0, conflicts = 0;
+  for (int diag = 0; diag < 4; ++diag) {
+    Candidate h = kUnit;
+    h.diagonals.fill(static_cast<std::uint8_t>(diag));
+    for (std::uint32_t subset = 0; subset < 256; ++subset) {
+      const int k = std::popcount(subset);
+      if (k < 2 || k > 4) continue;
+      Candidate t;
+      t.type = CellType::Tet;
+      t.corners.fill(kInvalid);
+      t.tets.fill(kInvalid);
+      t.slivers.fill(kInvalid);
+      t.num_tets = 0;
+      std::size_t c = 0;
+      for (index_t v = 0; v < 8; ++v)
+        if (subset >> v & 1) t.corners[c++] = v;
+      for (index_t extra = 100; c < 4;) t.corners[c++] = extra++;
+      for (const auto& [a, b] : {std::pair{t, h}, std::pair{h, t}}) {
+        const bool ref = incompatible_reference(a, b);
+        ASSERT_EQ(incompatible(a, b), ref) << "subset " << subset << " diagonals " << diag;
+        ++cases;
+        conflicts += ref ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 4u * 2 * (28 + 56 + 70));
+  EXPECT_GT(conflicts, 0u);
+  EXPECT_LT(conflicts, cases);
 }
 
 // The selection tests accepted neighbours by their shapes (rules 2-4), rule 1 being decided by the

@@ -57,7 +57,7 @@ Deduplication deduplicate_points(std::span<const Vec3> points, double tolerance)
     bool bad = false;
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const Vec3& p = points[i];
-      bad |= !std::isfinite(p[0] + p[1] + p[2]);
+      bad |= !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]));  // (a sum may overflow)
       keys[i] = detail::pack_cell(coordinate(p[0], 0), coordinate(p[1], 1), coordinate(p[2], 2));
     }
     if (bad) not_finite.store(true, std::memory_order_relaxed);

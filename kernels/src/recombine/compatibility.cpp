@@ -46,7 +46,8 @@ CornerTables derive(CellType type) {
 }
 
 const CornerTables& tables(CellType type) {
-  static const std::array<CornerTables, 4> all = {CornerTables{}, derive(CellType::Hex), derive(CellType::Prism),
+  // A tet has edges and no quads (a default table would call every corner pair a diagonal).
+  static const std::array<CornerTables, 4> all = {derive(CellType::Tet), derive(CellType::Hex), derive(CellType::Prism),
                                                   derive(CellType::Pyramid)};
   return all[static_cast<std::size_t>(type)];
 }
