@@ -29,19 +29,21 @@ struct RecombineParams {
   bool merge_slivers = true;  ///< absorb flat tets glued on quad faces (MergeSlivers)
 };
 
-/// A recognized primitive. Memory: about 104 B.
+/// A recognized primitive. Memory: 104 B. (The double goes last: after the slivers it cost 11 B of
+/// padding, 112 B, and every pass over millions of candidates reads the padding too.)
 struct Candidate {
   std::array<index_t, 8> corners{};  ///< VTK order, positively oriented; kInvalid past the cell's size
   std::array<index_t, 7> tets{};     ///< the matched tets, sorted, kInvalid-padded (the canonical form)
   std::array<index_t, 6> slivers{};  ///< per quad face, a flat tet glued on both halves, or kInvalid
-  double error = 0;                  ///< E(H) = the paper's Q(H): 0 for a perfect cell, smaller is better
   CellType type = CellType::Hex;
   std::uint8_t num_tets = 0;
   std::uint8_t template_id = 0;      ///< index into templates(type)
   /// Per quad face: bit 0 when diagonal v0-v2 is a mesh edge of this candidate, bit 1 for v1-v3
   /// (both when a face sliver carries the two).
   std::array<std::uint8_t, 6> diagonals{};
+  double error = 0;                  ///< E(H) = the paper's Q(H): 0 for a perfect cell, smaller is better
 };
+static_assert(sizeof(Candidate) == 104);
 
 /// Number of vertices and quad faces of a candidate's cell type.
 /// (Inline: the selection asks for it in every inner loop.)
