@@ -6,7 +6,6 @@
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <limits>
 
 #include "cell_table.h"
 #include "hexflow/engine/errors.h"

@@ -123,7 +123,7 @@ bool diagonal_or_quad_conflict(const A& a, const B& b, const SharedCorners& s) {
   const std::uint32_t sa = s.sa;
   const CornerTables &ta = tables(a.type), &tb = tables(b.type);
   if (s.count == 2) {
-    // Most pairs that get here (docs Sec. 9.2), decided on the one shared pair (i, j), (bi, bj):
+    // Most pairs that get here (session 25's profile), decided on the one shared pair (i, j), (bi, bj):
     // rule 2 as below; rules 3 and 4 when the pair is a diagonal of a quad of one cell and lies on
     // a quad of the other (two corners of a quad are either its edge or its diagonal).
     const int i = std::countr_zero(sa), j = std::countr_zero(sa & (sa - 1));
