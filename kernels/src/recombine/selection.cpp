@@ -31,6 +31,40 @@ constexpr std::size_t kPublishEvery = 256;
 // Pauses a blocked lane spins before it hands its thread back to the scheduler.
 constexpr int kSpins = 4096;
 
+// Prefetch distances, in candidates: a candidate's own lines this far ahead, the owners of its
+// core tets (found in those lines) this far.
+constexpr std::size_t kAheadLines = 16, kAheadOwners = 6;
+
+void prefetch_lines(const Candidate& c) {
+  const char* p = reinterpret_cast<const char*>(&c);
+  __builtin_prefetch(p);
+  __builtin_prefetch(p + 64);
+  __builtin_prefetch(p + sizeof(Candidate) - 1);
+}
+
+// The set bits of a bit set from a given one on, in order.
+class BitCursor {
+ public:
+  static constexpr std::size_t kEnd = ~std::size_t{0};
+  BitCursor(const std::uint64_t* words, std::size_t num_words, std::size_t from)
+      : words_(words), num_words_(num_words), w_(from / 64),
+        bits_(w_ < num_words ? words[w_] & (~std::uint64_t{0} << (from % 64)) : 0) {}
+  std::size_t next() {
+    while (bits_ == 0) {
+      if (w_ + 1 >= num_words_) return kEnd;
+      bits_ = words_[++w_];
+    }
+    const std::size_t h = 64 * w_ + static_cast<std::size_t>(std::countr_zero(bits_));
+    bits_ &= bits_ - 1;
+    return h;
+  }
+
+ private:
+  const std::uint64_t* words_;
+  std::size_t num_words_, w_;
+  std::uint64_t bits_;
+};
+
 std::span<const index_t> corners_of(const Candidate& c) {
   return {c.corners.data(), static_cast<std::size_t>(num_corners(c.type))};
 }
@@ -194,34 +228,40 @@ std::vector<std::uint8_t> detail::select_in_lanes(index_t num_vertices, std::spa
       cells.accept(h, p);
       cur.accepted.push_back(h);
     };
-    for (std::size_t w = cur.h / 64; w < lp.words; ++w) {
-      std::uint64_t bits = mine[w] & (~std::uint64_t{0} << (cur.h > 64 * w ? cur.h - 64 * w : 0));
-      for (; bits != 0; bits &= bits - 1) {
-        const std::size_t h = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
-        const auto hh = static_cast<index_t>(h);
-        if (!(lp.boundary[w] >> (h & 63) & 1)) {
-          decide(hh);
-          if (++cur.since_publish == kPublishEvery) {
-            publish(p, cur, h + 1);
-            cur.since_publish = 0;
-          }
-          continue;
-        }
-        // Sunk by an accepted owner: out whatever the other lanes do (that cell precedes h).
-        if (!cells.sunk_by_owner(hh)) {
-          std::size_t blocker = 0;
-          if (!earlier_decided(p, hh, cur, ctx, blocker)) {
-            cur.h = h;
-            publish(p, cur, h);
-            return {false, blocker};
-          }
-          decide(hh);
-        }
-        // A waiting lane waits for a boundary candidate: right after one, see whether it is here.
-        if (wanted[p].next.load(std::memory_order_relaxed) > cur.published) {
+    // Three cursors over the lane's candidates: the one decided, and two ahead of it for the
+    // prefetches (a lane reads about 1 in num_lanes candidates, too sparse for the hardware's
+    // prefetcher: without them its 2-thread time is ~12% longer on a T').
+    BitCursor at(mine, lp.words, cur.h), lines(mine, lp.words, cur.h), owners(mine, lp.words, cur.h);
+    for (std::size_t k = 0; k < kAheadLines; ++k)
+      if (const std::size_t a = lines.next(); a != BitCursor::kEnd) prefetch_lines(sorted[a]);
+    for (std::size_t k = 0; k < kAheadOwners; ++k)
+      if (const std::size_t a = owners.next(); a != BitCursor::kEnd) cells.prefetch_owners(static_cast<index_t>(a));
+    for (std::size_t h; (h = at.next()) != BitCursor::kEnd;) {
+      if (const std::size_t a = lines.next(); a != BitCursor::kEnd) prefetch_lines(sorted[a]);
+      if (const std::size_t a = owners.next(); a != BitCursor::kEnd) cells.prefetch_owners(static_cast<index_t>(a));
+      const auto hh = static_cast<index_t>(h);
+      if (!(lp.boundary[h / 64] >> (h & 63) & 1)) {
+        decide(hh);
+        if (++cur.since_publish == kPublishEvery) {
           publish(p, cur, h + 1);
           cur.since_publish = 0;
         }
+        continue;
+      }
+      // Sunk by an accepted owner: out whatever the other lanes do (that cell precedes h).
+      if (!cells.sunk_by_owner(hh)) {
+        std::size_t blocker = 0;
+        if (!earlier_decided(p, hh, cur, ctx, blocker)) {
+          cur.h = h;
+          publish(p, cur, h);
+          return {false, blocker};
+        }
+        decide(hh);
+      }
+      // A waiting lane waits for a boundary candidate: right after one, see whether it is here.
+      if (wanted[p].next.load(std::memory_order_relaxed) > cur.published) {
+        publish(p, cur, h + 1);
+        cur.since_publish = 0;
       }
     }
     cur.h = n;

@@ -50,6 +50,14 @@ class AcceptedCells {
     return false;
   }
 
+  /// Asks for the lines sunk_by_owner(h) reads first: the owners of h's core tets (h's own lines
+  /// should be in cache already). A hint only.
+  void prefetch_owners(index_t h) const {
+    const Candidate& c = sorted_[h];
+    for (int i = 0; i < c.num_tets; ++i)
+      if (const TetId t = c.tets[static_cast<std::size_t>(i)]; t != kInvalid) __builtin_prefetch(&owners_[t]);
+  }
+
   /// The full test of Algorithm 2 against the accepted cells at h's corners, after
   /// sunk_by_owner(h) said no (so no accepted cell shares a core tet with h: rules 2-4 decide).
   bool conflicts(index_t h) const;
