@@ -17,6 +17,19 @@ void add_threads_option(CLI::App& cmd, CommonOptions& common) {
       ->check(CLI::Range(1, 4096));
 }
 
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs) {
+  std::vector<std::pair<std::string, std::filesystem::path>> seen;
+  for (const auto& [what, path] : outputs) {
+    if (path.empty()) continue;
+    std::error_code ec;
+    std::filesystem::path p = std::filesystem::weakly_canonical(path, ec);
+    if (ec) p = std::filesystem::absolute(path, ec).lexically_normal();
+    for (const auto& [other, q] : seen)
+      if (p == q) throw UsageError(other + " and " + what + " name the same file: " + path.string());
+    seen.emplace_back(what, p);
+  }
+}
+
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"hexflow: hexahedral-dominant meshing of solids (Sokolov, Ray, Untereiner, Levy 2016)", "hexflow"};
   app.set_version_flag("--version", std::string("hexflow ") + HEXFLOW_VERSION);

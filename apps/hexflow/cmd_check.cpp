@@ -22,6 +22,9 @@ struct CheckArgs {
 };
 
 int check(const CheckArgs& a, Streams io) {
+  // The report must not replace a file being checked.
+  for (const auto& [what, input] : {std::pair<const char*, const std::string&>{"the mesh", a.mesh}, {"--ref", a.ref}, {"--tets", a.tets}})
+    check_distinct_outputs({{what, input}, {"--report", a.report}});
   if (!a.report.empty()) io::check_writable(a.report, a.force);
   graph::CheckOptions o;
   o.reference = a.ref;

@@ -45,6 +45,7 @@ int frames(const FramesArgs& a, Streams io) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path out(a.out);
   if (io::format_from_path(out) != io::MeshFormat::Vtu) throw UsageError(out.string() + ": frames are written as .vtu");
+  check_distinct_outputs({{"-o", out}, {"--report", a.report}});
   io::check_writable(out, a.force);
   if (!a.report.empty()) io::check_writable(a.report, a.force);
   graph::FrameStageOptions opt;

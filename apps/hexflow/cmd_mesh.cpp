@@ -74,6 +74,13 @@ int mesh(const MeshArgs& a, Streams io) {
   const io::MeshFormat fmt_out = io::format_from_path(out);
   if (io::is_surface_format(fmt_out) || fmt_out == io::MeshFormat::TetGen)
     throw UsageError(out.string() + ": the hex-dominant mesh is written as .mesh, .vtu or .msh");
+  {
+    std::vector<std::pair<std::string, std::filesystem::path>> outputs{{"-o", out}, {"--report", a.report}};
+    if (!a.dump.empty())
+      for (const char* f : {"frames.vtu", "points.xyz", "border.obj", "tprime.mesh"})
+        outputs.emplace_back(std::string("--dump's ") + f, std::filesystem::path(a.dump) / f);
+    check_distinct_outputs(outputs);
+  }
   io::check_writable(out, a.force);
   if (!a.report.empty()) io::check_writable(a.report, a.force);
 

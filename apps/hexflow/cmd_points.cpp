@@ -32,6 +32,7 @@ int points(const PointsArgs& a, Streams io) {
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const bool vtu = ext == ".vtu";
   if (!vtu && ext != ".xyz") throw UsageError(out.string() + ": the point set is written as .xyz or .vtu");
+  check_distinct_outputs({{"-o", out}, {"--report", a.report}});
   io::check_writable(out, a.force);
   if (!a.report.empty()) io::check_writable(a.report, a.force);
   graph::FrameStageOptions fo;

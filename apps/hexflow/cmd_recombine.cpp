@@ -63,6 +63,7 @@ int recombine(const RecombineArgs& a, Streams io) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path out(a.out);
   (void)io::format_from_path(out);  // throws a one-line UsageError for an unknown extension
+  check_distinct_outputs({{"-o", out}, {"--report", a.report}});
   io::check_writable(out, a.force);
   if (!a.report.empty()) io::check_writable(a.report, a.force);
   graph::RecombineStageOptions opt;

@@ -2,9 +2,12 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace hexflow::apps {
 
@@ -22,6 +25,11 @@ struct Streams {
 using Action = std::function<int()>;
 
 void add_threads_option(CLI::App& cmd, CommonOptions& common);
+
+/// Refuses (UsageError) two of a command's outputs that name the same file, before any work:
+/// one would replace the other. Each entry: what names it ("-o", "--report") and the path
+/// (empty: not given).
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs);
 
 Action add_info_command(CLI::App& app, CommonOptions& common, Streams io);
 Action add_convert_command(CLI::App& app, CommonOptions& common, Streams io);

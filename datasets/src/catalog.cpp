@@ -1,5 +1,7 @@
 #include "hexflow/datasets/catalog.h"
 
+#include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "hexflow/datasets/csg_parts.h"
@@ -31,16 +33,53 @@ const std::vector<ModelInfo>& all_models() {
 
 std::string_view default_model() { return "lblock"; }
 
-ModelSurface make_model(std::string_view name, double size) {
-  const ModelInfo* info = nullptr;
+namespace {
+const ModelInfo& find_model(std::string_view name) {
   for (const auto& m : all_models())
-    if (m.name == name) info = &m;
-  if (!info) {
-    std::string names;
-    for (const auto& m : all_models()) names += (names.empty() ? "" : ", ") + m.name;
-    throw UsageError("unknown model '" + std::string(name) + "' (catalog: " + names + ")");
+    if (m.name == name) return m;
+  std::string names;
+  for (const auto& m : all_models()) names += (names.empty() ? "" : ", ") + m.name;
+  throw UsageError("unknown model '" + std::string(name) + "' (catalog: " + names + ")");
+}
+
+std::string count_text(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+}  // namespace
+
+void check_model_size(std::string_view name, double size, bool tets) {
+  const ModelInfo& info = find_model(name);
+  const double h = size > 0 ? size : info.default_size;
+  double volume = 0, area = 0;
+  if (const CsgPartInfo* part = find_csg_part(name)) {
+    volume = part->volume;
+    area = 12 * std::cbrt(volume * volume);
+  } else if (name == "cylinder" || name == "tube") {
+    const FacetedMeasures m = cylinder_measures({1, 2, name == "tube" ? 0.5 : 0}, h);
+    volume = m.volume;
+    area = m.area;
+  } else {
+    volume = name == "box" ? 2 : name == "lblock" ? 3 : 8;
+    area = name == "box" ? 10 : name == "lblock" ? 14 : 32;
   }
+  const double triangles = area / (std::sqrt(3.0) / 4 * h * h);  // equilateral ones of edge h
+  const double regular_tets = volume / (h * h * h / (6 * std::sqrt(2.0)));
+  const double limit = 4e8;
+  const std::string at = "model '" + std::string(name) + "' at size " + count_text(h);
+  if (!(triangles <= limit))
+    throw GeometryError(at + " would have about " + count_text(triangles) +
+                        " surface triangles (more than 400 million): choose a larger size");
+  if (tets && !(regular_tets <= limit))
+    throw GeometryError(at + " would make about " + count_text(regular_tets) +
+                        " tets (more than 400 million): choose a larger size");
+}
+
+ModelSurface make_model(std::string_view name, double size) {
+  const ModelInfo* info = &find_model(name);
   const double h = size > 0 ? size : info->default_size;
+  check_model_size(name, h, false);
   ModelSurface out;
   if (const CsgPartInfo* part = find_csg_part(name)) {
     CsgSurface csg = make_csg_surface(name, h);

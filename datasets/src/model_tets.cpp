@@ -21,6 +21,7 @@ struct Meshed {
 };
 
 Meshed mesh_at(std::string_view name, double size, double quality) {
+  check_model_size(name, size, true);  // before the surface: that alone can take minutes
   Meshed m{make_model(name, size), {}};
   kernels::TetrahedralizeParams p;
   p.target_edge = size;

@@ -190,6 +190,28 @@ void flip_orientation(TriSurface& surface) {
   for (Tri& t : surface.tris) std::swap(t[1], t[2]);
 }
 
+std::array<index_t, 2> first_coincident_vertices(const TriSurface& s) {
+  std::vector<std::uint8_t> used(s.points.size(), 0);
+  for (const Tri& t : s.tris)
+    for (index_t v : t)
+      if (v < used.size()) used[v] = 1;
+  std::vector<index_t> ids;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) ids.push_back(static_cast<index_t>(v));
+  // A total order (position, then id): the same pair at any thread count.
+  auto before = [&](index_t a, index_t b) {
+    const Vec3 &p = s.points[a], &q = s.points[b];
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    if (p.z() != q.z()) return p.z() < q.z();
+    return a < b;
+  };
+  oneapi::tbb::parallel_sort(ids.begin(), ids.end(), before);
+  for (std::size_t k = 1; k < ids.size(); ++k)
+    if (s.points[ids[k - 1]] == s.points[ids[k]]) return {ids[k - 1], ids[k]};
+  return {kInvalid, kInvalid};
+}
+
 double average_edge_length(const TriSurface& surface) {
   std::vector<std::uint64_t> keys(3 * surface.tris.size());
   for (std::size_t t = 0; t < surface.tris.size(); ++t)

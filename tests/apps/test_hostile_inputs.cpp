@@ -131,6 +131,54 @@ TEST_F(HostileInputs, BrokenSurfacesAreRefusedInOneLine) {
   expect_refused(write_surface("flat.off", flat));
 }
 
+// Two cubes meeting at a corner, or along an edge, through vertices of their own: each shell is
+// clean and nothing crosses, but the solid is not a manifold there and TetGen merges the
+// vertices (this was an internal error). Refused, naming the two vertices.
+TEST_F(HostileInputs, ShellsTouchingThroughVerticesOfTheirOwnAreRefused) {
+  const TriSurface a = box_surface(Vec3(1, 1, 1), Vec3::Zero());
+  const std::string corner = write_surface("corner.off", join(a, box_surface(Vec3(1, 1, 1), Vec3(1, 1, 1))));
+  expect_refused(corner);
+  const test::CliRun r = test::run_hexflow({"tetrahedralize", corner, "-o", path("t.mesh")});
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("lie at the same point (1, 1, 1)"), std::string::npos) << r.err;
+  expect_refused(write_surface("edge.off", join(a, box_surface(Vec3(1, 1, 1), Vec3(1, 1, 0)))));
+}
+
+// Two outputs of one command naming the same file: refused before any work (one would replace
+// the other), usage error, nothing written.
+TEST_F(HostileInputs, OutputsNamingTheSameFileAreRefused) {
+  const std::string in = write_surface("b.off", box_surface(Vec3(1, 1, 1), Vec3::Zero()));
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"mesh", in, "-o", path("x.mesh"), "--report", path("x.mesh"), "--force"},
+           {"mesh", in, "-o", path("d/tprime.mesh"), "--dump", path("d")},
+           {"mesh", in, "-o", path("x.mesh"), "--report", path("./d/../x.mesh")},
+           {"points", in, "-o", path("x.xyz"), "--report", path("x.xyz")},
+           {"check", in, "--report", in, "--force"}}) {
+    const test::CliRun r = test::run_hexflow(args);
+    EXPECT_EQ(r.code, 2) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("name the same file"), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(path("x.mesh")));
+  EXPECT_FALSE(std::filesystem::exists(path("d")));
+  EXPECT_TRUE(io::read_off(in).tris.size() > 0);  // the checked file is still a surface
+}
+
+// A catalog model at an absurd size: refused at once from its volume and area (it used to build
+// the surface first: minutes, or the kernel's out-of-memory killer).
+TEST_F(HostileInputs, CatalogModelsAtAbsurdSizesAreRefusedAtOnce) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"gen", "box", "-o", path("g.off"), "--size", "1e-9"},
+                                                                {"gen", "box", "-o", path("g.mesh"), "--size", "1e-9"},
+                                                                {"gen", "engine_block", "-o", path("g.mesh"), "--size", "0.003"}}) {
+    const test::CliRun r = test::run_hexflow(args);
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find("model '" + args[1] + "' at size"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("more than 400 million"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(path("g.off")));
+  EXPECT_FALSE(std::filesystem::exists(path("g.mesh")));
+}
+
 TEST_F(HostileInputs, MalformedFilesAreRefusedInOneLine) {
   // 2^31+ vertices declared: refused before any allocation of that size.
   expect_refused(write_text("huge.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n3000000000\n0 0 0 0\n"));

@@ -223,6 +223,18 @@ TEST(IoErrors, VtuNotUnstructuredAndTruncatedXml) {
   expect_input_error(d, "cut.vtu", full.substr(0, full.find("<Cells>")), vtu, "line 12", "file ends where");
 }
 
+// A second Piece would be cells dropped without a word: refused at its tag.
+TEST(IoErrors, VtuSecondPieceRefused) {
+  TempDir d;
+  std::string two = vtu_file(kVtuPoints, "0 1 2 3\n");
+  const std::string piece = two.substr(two.find("<Piece"), two.find("</Piece>\n") + 9 - two.find("<Piece"));
+  two.insert(two.find("</UnstructuredGrid>"), piece);  // the copy from line 25 on
+  expect_input_error(d, "two.vtu", two, vtu, "line 25", "more than one Piece");
+  // One Piece still reads (the scan after it stops at </UnstructuredGrid>).
+  test::write_file(d / "one.vtu", vtu_file(kVtuPoints, "0 1 2 3\n"));
+  EXPECT_EQ(io::read_vtu(d / "one.vtu").mesh.tets.size(), 1u);
+}
+
 // ---- TetGen
 
 TEST(IoErrors, TetGenEleIndexOutOfRange) {
@@ -260,6 +272,20 @@ TEST(IoErrors, ObjBadFaces) {
   expect_input_error(d, "e.obj", "\n\n", obj, "line 1", "file is empty");
 }
 
+// A UTF-8 byte order mark and form feeds as blanks: the vertex lines the faces count are the
+// ones the reader reads (a BOM used to hide vertex 1 and shift every index after it).
+TEST(IoErrors, ObjByteOrderMarkAndFormFeeds) {
+  TempDir d;
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  test::write_file(d / "bom.obj", "\xEF\xBB\xBF" + tri);
+  const TriSurface s = io::read_obj(d / "bom.obj");
+  ASSERT_EQ(s.points.size(), 3u);
+  EXPECT_EQ(s.points[0], Vec3(0, 0, 0));
+  EXPECT_EQ(s.points[1], Vec3(1, 0, 0));
+  test::write_file(d / "ff.obj", "v\f0 0 0\nv 1 0 0\n\fv 0 1 0\nf 1 2 3\n");
+  EXPECT_EQ(io::read_obj(d / "ff.obj").points.size(), 3u);
+}
+
 TEST(IoErrors, OffBadInput) {
   TempDir d;
   expect_input_error(d, "t.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n", off, "line 4", "file ends inside the vertex list (read 2 of 3)");
@@ -269,6 +295,9 @@ TEST(IoErrors, OffBadInput) {
   expect_input_error(d, "e.off", "# only a comment\n", off, "line 1", "file is empty");
   expect_input_error(d, "k.off", "OFF\n1 1\n0 0 0\n99999999999 0 0 0\n", off, "line 4",
                      "declares 99999999999 face vertices: more than the file can hold");
+  // Faces past the declared count (a second shell left out of it) are refused, not dropped.
+  expect_input_error(d, "x.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n# c\n3 0 2 1\n", off, "line 8",
+                     "data after the 1 faces the header declares");
 }
 
 // ---- STL

@@ -14,12 +14,14 @@ using detail::TextScanner;
 
 // Vertex lines in the whole file, so that faces may use absolute indices of vertices that are
 // defined further down (legal OBJ) and still be checked where they appear.
+// The blanks are the scanner's (text_scanner.h), so both see the same vertex lines.
 std::size_t count_vertex_lines(std::string_view text) {
+  auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
   std::size_t n = 0;
   std::size_t p = 0;
   while (p < text.size()) {
-    while (p < text.size() && (text[p] == ' ' || text[p] == '\t')) ++p;
-    if (p + 1 < text.size() && text[p] == 'v' && (text[p + 1] == ' ' || text[p + 1] == '\t')) ++n;
+    while (p < text.size() && blank(text[p])) ++p;
+    if (p + 1 < text.size() && text[p] == 'v' && blank(text[p + 1])) ++n;
     const std::size_t nl = text.find('\n', p);
     if (nl == std::string_view::npos) break;
     p = nl + 1;
@@ -57,7 +59,9 @@ index_t corner_vertex(TextScanner& sc, std::string_view corner, std::size_t read
 TriSurface read_obj(const fs::path& path) {
   const std::string name = path.string();
   const detail::FileBytes bytes = detail::read_text_file(path, name);
-  const std::string_view text = bytes.view();
+  std::string_view text = bytes.view();
+  // A UTF-8 byte order mark (some Windows exporters write one) would hide the first statement.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   TextScanner sc(text, name, /*hash_comments=*/true);
   if (sc.at_end()) sc.fail_at(1, "file is empty");
   const std::size_t total = count_vertex_lines(text);

@@ -67,6 +67,12 @@ TriSurface read_off(const fs::path& path) {
     sc.skip_line();  // an optional face colour
   }
   sc.end_section();
+  // More records than the header declares (a second shell left out of the count, say) would be
+  // a part of the solid dropped without a word.
+  if (!sc.at_end()) {
+    sc.next();
+    sc.fail(fmt::format("data after the {} faces the header declares (is its face count too small?)", nf));
+  }
   return s;
 }
 

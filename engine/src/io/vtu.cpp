@@ -30,7 +30,13 @@ class VtuReader {
       xml_.fail_at(tag.line, fmt::format("VTK file type '{}' is not supported (expected UnstructuredGrid)",
                                          detail::quote_token(type)));
     while (xml_.next_element(tag)) {
-      if (tag.closing && tag.name == "Piece") return finish(tag.line);
+      if (tag.closing && tag.name == "Piece") {
+        // A second Piece would be cells left out without a word: look for one first.
+        const std::size_t end_line = tag.line;
+        while (xml_.next_element(tag) && !(tag.closing && tag.name == "UnstructuredGrid") && tag.name != "AppendedData")
+          if (!tag.closing && tag.name == "Piece") piece(tag);  // refuses it
+        return finish(end_line);
+      }
       if (tag.closing) {
         if (tag.name == parent_) parent_ = {};
         continue;

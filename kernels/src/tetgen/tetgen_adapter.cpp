@@ -210,8 +210,10 @@ TetgenRun run_plc_once(const std::vector<Vec3>& points, const std::vector<Tri>& 
   TetgenRun run;
   if (out.numberofcorners != 4 && out.numberoftetrahedra > 0)
     throw InternalError("TetGen returned non-linear tets", std::source_location::current());
+  // TetGen drops input points it finds coincident: the input's fault, said in its terms.
   if (out.numberofpoints < in.numberofpoints)
-    throw InternalError("TetGen returned fewer points than it was given", std::source_location::current());
+    throw GeometryError("TetGen merged " + std::to_string(in.numberofpoints - out.numberofpoints) +
+                        " input points with others at (nearly) the same position: the solid touches itself or repeats vertices");
   // Input points back in their own numbering, Steiner points (TetGen appends them) after.
   auto ours = [&](int v) { return v < static_cast<int>(n) ? order[static_cast<std::size_t>(v)] : static_cast<index_t>(v); };
   run.points_out.resize(static_cast<std::size_t>(out.numberofpoints));

@@ -58,6 +58,15 @@ TetrahedralizeResult tetrahedralize_surface(const TriSurface& surface, const Tet
                         " pairs of triangles (first: triangles " + std::to_string(si.examples[0].first) + " and " +
                         std::to_string(si.examples[0].second) + ")");
 
+  // Shells meeting at a corner or an edge through vertices of their own pass the checks above,
+  // and TetGen would merge the vertices: the solid is not a manifold there.
+  if (const auto [a, b] = first_coincident_vertices(surface); a != kInvalid) {
+    const Vec3& p = surface.points[a];
+    throw GeometryError("vertices " + std::to_string(a) + " and " + std::to_string(b) + " lie at the same point (" +
+                        short_number(p.x()) + ", " + short_number(p.y()) + ", " + short_number(p.z()) +
+                        "): the solid touches itself there (parts meeting at a corner or an edge); weld them or move the parts apart");
+  }
+
   // Cavities are carved out through TetGen's hole points (it would fill them otherwise); shells
   // that nest into no solid are refused.
   const SurfaceShells shells = analyze_shells(surface);

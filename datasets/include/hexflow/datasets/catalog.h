@@ -36,8 +36,15 @@ struct ModelSurface {
   double voxel = 0;
 };
 
+/// Refuses, before any work, a size at which model `name` would have more than 400 million
+/// surface triangles, or (tets) more than 400 million tets: a GeometryError naming the model.
+/// From the model's volume and area, known in closed form (the CSG parts' area estimated from
+/// their volume: twice a cube's of that volume). UsageError for an unknown name.
+void check_model_size(std::string_view name, double size, bool tets);
+
 /// Builds model `name` (any of all_models()) with surface edge length about `size` (<= 0: the
-/// model's default). Throws UsageError for an unknown name; InternalError if a CSG part gives
+/// model's default). Throws UsageError for an unknown name; GeometryError where check_model_size
+/// refuses the size; InternalError if a CSG part gives
 /// no valid surface at that size.
 ModelSurface make_model(std::string_view name, double size);
 

@@ -67,6 +67,12 @@ SurfaceCheck check_surface(const TriSurface& surface);
 /// covers repeated positions. The criterion check_surface counts as "degenerate".
 bool is_degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c);
 
+/// Two vertices that triangles use, at exactly the same position (the first such pair in
+/// position order, the smaller id first), or {kInvalid, kInvalid}. On a closed manifold surface
+/// such a pair is a point where the solid touches itself (two shells meeting at a corner or an
+/// edge through vertices of their own): the topology does not see it, and TetGen merges them.
+std::array<index_t, 2> first_coincident_vertices(const TriSurface& surface);
+
 /// Reverses every triangle (outward <-> inward).
 void flip_orientation(TriSurface& surface);
 
