@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <fmt/format.h>
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/task_arena.h>
 #include <oneapi/tbb/info.h>
@@ -16,6 +17,21 @@ void add_threads_option(CLI::App& cmd, CommonOptions& common) {
   cmd.add_option("--threads", common.threads, "Worker threads (default: all cores); results do not depend on it")
       ->check(CLI::Range(1, 4096));
 }
+
+namespace {
+// An error is one line, whatever its text holds (a file name may have a line break in it).
+std::string one_line(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') out += "\\n";
+    else if (c == '\r') out += "\\r";
+    else if (u < 0x20 || u == 0x7f) out += fmt::format("\\x{:02x}", u);
+    else out += c;
+  }
+  return out;
+}
+}  // namespace
 
 void check_distinct_outputs(const std::vector<std::pair<std::string, std::filesystem::path>>& outputs) {
   std::vector<std::pair<std::string, std::filesystem::path>> seen;
@@ -68,7 +84,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       known = known || sub->get_name() == arg;
     }
     if (!known) {
-      err << "hexflow: error: unknown subcommand '" << arg << "' (expected one of " << names << ")\n";
+      err << "hexflow: error: unknown subcommand '" << one_line(arg) << "' (expected one of " << names << ")\n";
       return 2;
     }
     break;
@@ -85,7 +101,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     out << app.version() << "\n";
     return 0;
   } catch (const CLI::ParseError& e) {
-    err << "hexflow: error: " << e.what() << " (see 'hexflow --help')\n";
+    err << "hexflow: error: " << one_line(e.what()) << " (see 'hexflow --help')\n";
     return 2;
   }
 
@@ -103,19 +119,19 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     for (const CLI::App* sub : app.get_subcommands()) return actions.at(sub)();
     return 2;
   } catch (const UsageError& e) {
-    err << "hexflow: error: " << e.what() << "\n";
+    err << "hexflow: error: " << one_line(e.what()) << "\n";
     return 2;
   } catch (const InternalError& e) {
-    err << "hexflow: " << e.what() << "\n";
+    err << "hexflow: " << one_line(e.what()) << "\n";
     return 3;
   } catch (const Error& e) {
-    err << "hexflow: error: " << e.what() << "\n";
+    err << "hexflow: error: " << one_line(e.what()) << "\n";
     return 1;
   } catch (const std::bad_alloc&) {
     err << "hexflow: error: out of memory\n";
     return 1;
   } catch (const std::exception& e) {
-    err << "hexflow: internal error: " << e.what() << "\n";
+    err << "hexflow: internal error: " << one_line(e.what()) << "\n";
     return 3;
   }
 }

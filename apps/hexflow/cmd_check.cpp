@@ -55,11 +55,14 @@ int check(const CheckArgs& a, Streams io) {
     io.out << fmt::format("volume: {:.10g}\n", r.volume);
   if (run.distances)
     io.out << fmt::format("boundary ({}): {:.6g} from the reference's, the reference's {:.6g} from it (Hausdorff, {} + "
-                          "{} samples); bound {:.6g}{}\n",
+                          "{} samples {:.3g} apart); bound {:.6g}{}\n",
                           run.boundary_of_tets ? "as the tets' border" : "quads fanned from their centroids",
                           run.distances->to_reference, run.distances->from_reference, run.distances->samples,
-                          run.distances->reference_samples, run.max_distance,
-                          run.distance_enforced ? "" : " (not enforced: give --tets or --epsilon)");
+                          run.distances->reference_samples, run.distances->spacing, run.max_distance,
+                          run.distance_enforced
+                              ? std::string()
+                              : fmt::format(" (not enforced: give --tets or --epsilon; above {:.6g}, twice the size, it fails)",
+                                            run.gross_distance));
   if (r.partition) {
     const auto& q = *r.partition;
     io.out << fmt::format("partition: {} reference tets ({} flat on a shared quad); volume as tets {:.10g} against "

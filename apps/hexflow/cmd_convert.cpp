@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "hexflow/engine/errors.h"
+#include "hexflow/engine/hexdom_boundary.h"
 #include "hexflow/engine/io/atomic_file.h"
 #include "hexflow/engine/io/mesh_io.h"
 #include "hexflow/engine/tet_adjacency.h"
@@ -32,6 +33,35 @@ int convert(const ConvertArgs& a, Streams io) {
   }
   const io::VolumeFile file = io::read_volume(in);
   const HexDomMesh& m = file.mesh;
+  if (m.tets.empty() && m.hexes.empty() && m.prisms.empty() && m.pyramids.empty())
+    throw GeometryError(in.string() + ": the mesh has no volume cells (tetrahedra, hexahedra, prisms or pyramids): nothing to convert");
+  if (io::is_surface_format(fout) && !(m.hexes.empty() && m.prisms.empty() && m.pyramids.empty())) {
+    // A hex-dominant mesh: its unshared faces, quads fanned around their centroids (exact for
+    // a warped quad), the vertices compacted to those used.
+    const CellVolumeCensus census = census_cell_volumes(m);
+    if (census.nonpositive)
+      throw GeometryError(fmt::format("{}: {} cells have non-positive volume (first: {} {}): its boundary would not bound a solid",
+                                      in.string(), census.nonpositive, cell_info(census.first_type).name, census.first_index));
+    const TriSurface fan = hexdom_boundary_surface(m);
+    TriSurface b;
+    std::vector<index_t> id(fan.points.size(), kInvalid);
+    for (const Tri& t : fan.tris) {
+      Tri u;
+      for (int k = 0; k < 3; ++k) {
+        index_t& v = id[t[k]];
+        if (v == kInvalid) {
+          v = b.num_vertices();
+          b.points.push_back(fan.points[t[k]]);
+        }
+        u[k] = v;
+      }
+      b.tris.push_back(u);
+    }
+    io::write_surface(out, b, wo);
+    io.out << fmt::format("wrote the boundary of {} to {}: {} vertices, {} triangles (quads fanned around their centroids)\n",
+                          in.string(), out.string(), b.points.size(), b.tris.size());
+    return 0;
+  }
   if (io::is_surface_format(fout)) {
     TetMesh tm = to_tet_mesh(m);
     TetAdjacency adjacency;

@@ -1,9 +1,10 @@
 // hexflow mesh INPUT -o OUTPUT: the whole method (the flow graph of graph/pipeline.h).
-#include <cstdint>
 #include <fmt/format.h>
 #include <oneapi/tbb/global_control.h>
 #include <unistd.h>
 
+#include <charconv>
+#include <cstdint>
 #include <iostream>
 
 #include "commands.h"
@@ -150,7 +151,16 @@ Action add_mesh_command(CLI::App& app, CommonOptions& common, Streams io) {
   cmd->add_option("--max-memory", a->max_memory,
                   "Stop early (exit 1, nothing written) if the run would need more memory than this: bytes, or "
                   "with a suffix K, M, G, T (powers of 1024), e.g. 16G")
-      ->transform(CLI::AsSizeValue(false));
+      ->transform(CLI::AsSizeValue(false))
+      // After the transform: a count of bytes; 0 or a negative one would mean no limit at all.
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            std::uint64_t v = 0;
+            const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+            return ec == std::errc{} && end == s.data() + s.size() && v > 0 ? std::string()
+                                                                             : "must be a positive size, not '" + s + "'";
+          },
+          "SIZE"));
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing but errors");
   cmd->add_flag("--force", a->force, "Overwrite outputs that exist");
   add_threads_option(*cmd, common);

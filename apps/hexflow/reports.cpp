@@ -132,7 +132,8 @@ nlohmann::json check_json(const graph::CheckRun& run) {
                               {"measured_on", run.boundary_of_tets ? "tets" : "cells"},
                               {"enforced", run.distance_enforced},
                               {"samples", run.distances->samples},
-                              {"reference_samples", run.distances->reference_samples}};
+                              {"reference_samples", run.distances->reference_samples},
+                              {"sample_spacing", run.distances->spacing}};
   j["seconds"] = run.seconds;
   return j;
 }

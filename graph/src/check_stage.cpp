@@ -1,5 +1,6 @@
 #include "hexflow/graph/check_stage.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -64,9 +65,12 @@ CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& 
     const TriSurface boundary = run.boundary_of_tets ? hexdom_boundary_surface(to_hexdom(tets)) : hexdom_boundary_surface(f.mesh);
     run.distances = kernels::surface_distances(boundary, ref.boundary, run.max_distance);
     run.distance_enforced = options.enforce_distance || run.boundary_of_tets;
-    if (run.distance_enforced)
-      p.boundary = kernels::MeshCheckParams::BoundaryDistance{run.distances->to_reference,
-                                                              run.distances->from_reference, run.max_distance};
+    // Not enforced (the fans of warped quads add to the distance), a boundary more than two
+    // cells away still fails: that is another part, or this one moved or scaled.
+    run.gross_distance = 2 * h;
+    p.boundary = kernels::MeshCheckParams::BoundaryDistance{
+        run.distances->to_reference, run.distances->from_reference,
+        run.distance_enforced ? run.max_distance : std::max(run.max_distance, run.gross_distance), !run.distance_enforced};
   }
   run.result = kernels::check_hexdom(f.mesh, p);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

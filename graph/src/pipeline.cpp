@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <tuple>
 
 #include <unistd.h>
@@ -39,7 +40,17 @@ namespace {
 
 namespace flow = oneapi::tbb::flow;
 
-std::string mib(std::size_t bytes) { return std::to_string((bytes + (std::size_t{1} << 19)) >> 20) + " MiB"; }
+// A size as people write it (std::to_string gives 0.000000 for 1e-7 and 300 digits for 1e300).
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+std::string mib(std::size_t bytes) {
+  if (bytes < (std::size_t{1} << 20)) return std::to_string((bytes + 512) >> 10) + " KiB";  // --max-memory 1K
+  return std::to_string((bytes + (std::size_t{1} << 19)) >> 20) + " MiB";
+}
 using clock = std::chrono::steady_clock;
 
 // Messages: each names the data a stage produced; the data itself lives in the Run, where
@@ -238,8 +249,8 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
           const auto& p = out.pointset.points;
           if (p.points.empty())
             throw GeometryError(input.string() + ": the parameterization gave no points at size " +
-                                std::to_string(out.target_size) + " (average input edge " +
-                                std::to_string(average_edge_length(out.input.mesh)) +
+                                number(out.target_size) + " (average input edge " +
+                                number(average_edge_length(out.input.mesh)) +
                                 "): the size is either larger than the part or far below the input's edges");
           std::vector<std::uint8_t> on(p.points.size());
           for (std::size_t k = 0; k < on.size(); ++k) on[k] = (p.flags[k] & kernels::kPointOnBoundary) ? 1 : 0;

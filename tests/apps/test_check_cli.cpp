@@ -123,6 +123,12 @@ TEST_F(CheckCli, DamagedMeshesFailWithOneLine) {
   expect_failure_line(
       test::run_hexflow({"check", path("small.mesh"), "--ref", ref, "--volume-tolerance", "0.6", "--epsilon", "0.2"}),
       "small.mesh", "boundary farther than epsilon");
+  // Moved 10 away (the same volume): not enforced, the distance still fails above twice the
+  // size (2 x 1.6), which no warped quad explains.
+  HexDomMesh moved = two_cubes();
+  for (Vec3& p : moved.points) p.y() += 10;
+  expect_failure_line(test::run_hexflow({"check", write("moved.mesh", moved), "--ref", write("here.mesh", two_cubes())}),
+                      "moved.mesh", "twice the cell size");
 }
 
 TEST_F(CheckCli, BadFilesAndOptions) {

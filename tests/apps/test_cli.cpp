@@ -131,6 +131,38 @@ TEST_F(Cli, ConvertVolumeToSurfaceWritesTheBoundary) {
   EXPECT_TRUE(check_surface(s).is_closed_solid_boundary());
 }
 
+// A hex mesh's boundary: each quad fanned around its centroid (4 triangles), the vertices
+// compacted to those used; a mesh without volume cells is refused, not written empty.
+TEST_F(Cli, ConvertHexMeshToSurfaceAndRefuseEmptyOnes) {
+  HexDomMesh hexes;
+  for (int k = 0; k < 12; ++k) hexes.points.push_back(Vec3(k % 3, k / 3 % 2, k / 6));  // 2 x 1 x 1 unit hexes
+  hexes.hexes = {{0, 1, 4, 3, 6, 7, 10, 9}, {1, 2, 5, 4, 7, 8, 11, 10}};
+  io::write_medit(dir / "h.mesh", hexes, {});
+  CliRun r = run({"convert", path("h.mesh"), path("h.off")});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const TriSurface s = io::read_off(path("h.off"));
+  EXPECT_EQ(s.tris.size(), 10u * 4);            // 10 boundary quads
+  EXPECT_EQ(s.points.size(), 12u + 10u);        // corners and quad centroids
+  const SurfaceCheck c = check_surface(s);
+  EXPECT_TRUE(c.is_closed_solid_boundary());
+  EXPECT_NEAR(c.signed_volume, 2.0, 1e-12);
+  HexDomMesh empty;
+  empty.points = hexes.points;
+  io::write_medit(dir / "e.mesh", empty, {});
+  expect_one_line_error(run({"convert", path("e.mesh"), path("e.vtu")}), 1, "no volume cells");
+  EXPECT_FALSE(std::filesystem::exists(path("e.vtu")));
+}
+
+// A file name with a line break (or another control byte) still gives a one-line error: the
+// break is written as \n.
+TEST_F(Cli, ErrorsStayOneLineWhateverTheFileName) {
+  const std::string name = path("two\nlines\x01.off");
+  test::write_file(name, "OFF\n3 1 0\n0 0 0\n");
+  const CliRun r = run({"info", name});
+  expect_one_line_error(r, 1, "two\\nlines\\x01.off");
+  expect_one_line_error(run({"no\nsuch"}), 2, "no\\nsuch");
+}
+
 TEST_F(Cli, TetrahedralizeABox) {
   CliRun r = run({"tetrahedralize", write_box_off(), "-o", path("box.mesh"), "--size", "0.25"});
   ASSERT_EQ(r.code, 0) << r.err;

@@ -357,9 +357,16 @@ TEST_F(MeshCli, MaxMemoryStopsEarlyWithoutOutput) {
   const CliRun ok = hexflow_cli({"mesh", box, "-o", path("o.mesh"), "--max-memory", "64G", "--quiet"});
   EXPECT_EQ(ok.code, 0) << ok.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "o.mesh"));
-  const CliRun bad = hexflow_cli({"mesh", box, "-o", path("p.mesh"), "--max-memory", "lots"});
-  EXPECT_EQ(bad.code, 2) << bad.err;
-  EXPECT_NE(bad.err.find("--max-memory"), std::string::npos) << bad.err;
+  // Not a size, or no limit in disguise (0 and negative counts used to run unlimited).
+  for (const char* m : {"lots", "0", "-5"}) {
+    const CliRun bad = hexflow_cli({"mesh", box, "-o", path("p.mesh"), "--max-memory", m});
+    EXPECT_EQ(bad.code, 2) << m << ": " << bad.err;
+    EXPECT_NE(bad.err.find("--max-memory"), std::string::npos) << bad.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.mesh"));
+  // Below a MiB the limit is said in KiB, not rounded to "0 MiB".
+  const CliRun tiny = hexflow_cli({"mesh", box, "-o", path("p.mesh"), "--max-memory", "1K"});
+  EXPECT_NE(tiny.err.find("--max-memory 1 KiB"), std::string::npos) << tiny.err;
   // The estimate grows with the input and stays well under the machine for 10 M tets.
   EXPECT_LT(graph::estimated_peak_bytes(10'000'000), std::size_t{16} << 30);
   EXPECT_GT(graph::estimated_peak_bytes(10'000'000), graph::estimated_peak_bytes(1'000'000));

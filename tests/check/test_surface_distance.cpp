@@ -6,6 +6,7 @@
 #include "hexflow/engine/hexdom_boundary.h"
 #include "hexflow/kernels/check/surface_distance.h"
 #include "mixed_grid.h"
+#include "support/box_surface.h"
 
 namespace hexflow {
 namespace {
@@ -45,6 +46,21 @@ TEST(SurfaceDistance, ShiftedCubeIsItsShiftAwayBothWays) {
   const kernels::SurfaceDistances self = kernels::surface_distances(cube, cube, 0.05);
   EXPECT_LT(self.to_reference, 1e-12);  // rounding of the barycentric samples
   EXPECT_LT(self.from_reference, 1e-12);
+}
+
+// A 1000 x 1 x 1 box of few triangles against a spacing of 0.01: at that spacing its long
+// strips alone would take ~5e9 samples (the sampler refuses a triangle of 1e4+ subdivisions).
+// The spacing is raised so that both take at most about the budget (here 2e5), and the distance
+// of a copy is still exact.
+TEST(SurfaceDistance, LongTrianglesRaiseTheSpacing) {
+  const TriSurface bar = test::box_surface(Vec3(0, 0, 0), Vec3(1000, 1, 1));  // 12 triangles
+  TriSurface up = bar;
+  for (Vec3& p : up.points) p.z() += 0.25;
+  const kernels::SurfaceDistances d = kernels::surface_distances(up, bar, 0.01, 2e5);
+  EXPECT_GT(d.spacing, 0.01);
+  EXPECT_LE(d.samples + d.reference_samples, std::size_t{250'000});
+  EXPECT_NEAR(d.to_reference, 0.25, 1e-12);
+  EXPECT_NEAR(d.from_reference, 0.25, 1e-12);
 }
 
 TEST(SurfaceDistance, AScaledCopyIsFartherOneWayThanTheOther) {

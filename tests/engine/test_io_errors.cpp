@@ -2,6 +2,7 @@
 // (text formats) or byte offset (binary STL) of the problem, with a specific message.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 
 #include <chrono>
 #include <csignal>
@@ -336,6 +337,21 @@ TEST(IoErrors, StlAsciiAndShortFiles) {
 
 // ---- Formats and outputs
 
+// A millimetre cube at 1e7: its corners are distinct doubles but one 32-bit float point. STL
+// would merge them (a readable file of zero volume): refused, naming the file and the vertices.
+TEST(IoErrors, StlWriteRefusesVerticesMergedByFloats) {
+  TempDir d;
+  TriSurface s;
+  for (int k = 0; k < 8; ++k) s.points.push_back(Vec3(1e7 + 1e-3 * (k & 1), 1e-3 * (k >> 1 & 1), 1e-3 * (k >> 2)));
+  s.tris = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  const std::string what = error_of<GeometryError>([&] { io::write_stl(d / "m.stl", s, {}); });
+  EXPECT_TRUE(contains(what, (d / "m.stl").string() + ": vertices 0 and 1 round to the same point"));
+  EXPECT_FALSE(fs::exists(d / "m.stl"));
+  io::write_off(d / "m.off", s, {});  // doubles: kept
+  EXPECT_EQ(io::read_off(d / "m.off").points[1], s.points[1]);
+}
+
 TEST(IoErrors, UnknownExtensionAndWrongKind) {
   const std::string what = error_of<UsageError>([] { io::read_volume("dir/m.xyz"); });
   EXPECT_EQ(what, "dir/m.xyz: unknown mesh format '.xyz' (expected .mesh, .node, .ele, .msh, .vtu, .obj, .off, .stl)");
@@ -343,6 +359,15 @@ TEST(IoErrors, UnknownExtensionAndWrongKind) {
   EXPECT_TRUE(contains(error_of<UsageError>([] { io::read_surface("m.mesh"); }), "m.mesh: Medit is a volume mesh format"));
   EXPECT_TRUE(contains(error_of<UsageError>([] { io::write_volume("m.obj", {}, {}); }), "m.obj: OBJ is a surface"));
   EXPECT_TRUE(contains(error_of<UsageError>([] { io::format_from_path("noext"); }), "noext: no file extension"));
+}
+
+// A pipe would block the reader in open() for ever, a device has no end: refused at once.
+TEST(IoErrors, SpecialFilesAreRefused) {
+  TempDir d;
+  ASSERT_EQ(::mkfifo((d / "p.off").c_str(), 0600), 0);
+  EXPECT_TRUE(contains(error_of<InputError>([&] { io::read_off(d / "p.off"); }), "is not a regular file"));
+  fs::create_symlink("/dev/zero", d / "z.stl");
+  EXPECT_TRUE(contains(error_of<InputError>([&] { io::read_stl(d / "z.stl"); }), (d / "z.stl").string() + ": is not a regular file"));
 }
 
 TEST(IoErrors, MissingInputFile) {

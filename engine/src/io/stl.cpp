@@ -3,6 +3,8 @@
 // are merged into vertices by exact coordinates, numbered by first occurrence.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <cfloat>
@@ -156,6 +158,30 @@ TriSurface read_stl(const fs::path& path) {
   return read_ascii(bytes, name);
 }
 
+namespace {
+// Two used vertices that differ as doubles and round to the same 32-bit point (the first pair
+// in rounded-position order), or {kInvalid, kInvalid}. STL stores each triangle's corners as
+// floats, and readers weld equal ones: such a pair is merged, the surface changed.
+std::array<index_t, 2> vertices_merged_by_floats(const TriSurface& surface) {
+  std::vector<std::uint8_t> used(surface.points.size(), 0);
+  for (const Tri& t : surface.tris)
+    for (index_t v : t)
+      if (v < used.size()) used[v] = 1;
+  std::vector<std::pair<std::array<float, 3>, index_t>> rounded;
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (used[v]) {
+      const Vec3& p = surface.points[v];
+      rounded.push_back({{static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())}, static_cast<index_t>(v)});
+    }
+  std::sort(rounded.begin(), rounded.end());
+  for (std::size_t k = 1; k < rounded.size(); ++k)
+    if (rounded[k].first == rounded[k - 1].first &&
+        surface.points[rounded[k].second] != surface.points[rounded[k - 1].second])
+      return {rounded[k - 1].second, rounded[k].second};
+  return {kInvalid, kInvalid};
+}
+}  // namespace
+
 void write_stl(const fs::path& path, const TriSurface& surface, const WriteOptions& options) {
   detail::check_finite_points(surface.points, path.string());
   for (std::size_t i = 0; i < surface.points.size(); ++i)
@@ -163,6 +189,10 @@ void write_stl(const fs::path& path, const TriSurface& surface, const WriteOptio
       throw GeometryError(fmt::format("{}: vertex {} does not fit in STL's 32-bit floats; not written", path.string(), i));
   if (surface.tris.size() > 0xffffffffu)
     throw GeometryError(fmt::format("{}: {} triangles do not fit in binary STL", path.string(), surface.tris.size()));
+  if (const auto [a, b] = vertices_merged_by_floats(surface); a != kInvalid)
+    throw GeometryError(fmt::format("{}: vertices {} and {} round to the same point in STL's 32-bit floats (the "
+                                    "surface would change); not written (.off and .obj keep doubles)",
+                                    path.string(), a, b));
   AtomicFile file(path, options.overwrite);
   detail::TextWriter w(file);
   char header[kHeader];

@@ -173,8 +173,9 @@ MeshCheckResult check_hexdom(const HexDomMesh& mesh, const MeshCheckParams& para
       detail::tally(tallies, Violation::BoundaryDistance).hit(0);
       result.violations[static_cast<std::size_t>(Violation::BoundaryDistance)].first =
           "the boundary is " + std::to_string(b.to_input) + " from the input's, the input's " +
-          std::to_string(b.from_input) + " from it (Hausdorff), above epsilon " + std::to_string(b.epsilon) +
-          " (a larger --epsilon or a smaller --size meets it)";
+          std::to_string(b.from_input) + " from it (Hausdorff), above " +
+          (b.gross ? "twice the cell size, " + std::to_string(b.epsilon) + ": not a mesh of that input"
+                   : "epsilon " + std::to_string(b.epsilon) + " (a larger --epsilon or a smaller --size meets it)");
     }
   }
   // Cell-level firsts are described from their keys; the face pass described its own.

@@ -28,10 +28,22 @@ double max_distance(const std::vector<Vec3>& samples, const TriangleBvh& tree) {
 }
 }  // namespace
 
-SurfaceDistances surface_distances(const TriSurface& surface, const TriSurface& reference, double spacing) {
+SurfaceDistances surface_distances(const TriSurface& surface, const TriSurface& reference, double spacing,
+                                   double max_samples) {
   if (!(spacing > 0) || !std::isfinite(spacing)) throw UsageError("the sample spacing must be positive and finite");
   if (surface.tris.empty() || reference.tris.empty()) throw GeometryError("a surface to measure has no triangles");
   SurfaceDistances d;
+  // A triangle of longest edge L takes ~(L / spacing)^2 / 2 samples, however thin it is.
+  double longest = 0, grid = 0;
+  for (const TriSurface* s : {&surface, &reference})
+    for (const Tri& t : s->tris) {
+      double l = 0;
+      for (int k = 0; k < 3; ++k) l = std::max(l, (s->points[t[(k + 1) % 3]] - s->points[t[k]]).norm());
+      longest = std::max(longest, l);
+      grid += l * l / 2;
+    }
+  spacing = std::max({spacing, longest / 9999, std::sqrt(grid / max_samples)});
+  d.spacing = spacing;
   const std::vector<Vec3> a = sample_triangles(surface.points, surface.tris, spacing);
   const std::vector<Vec3> b = sample_triangles(reference.points, reference.tris, spacing);
   d.samples = a.size();

@@ -235,7 +235,8 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   res.boundary_points = seeds.size();
   if (seeds.empty()) throw GeometryError("none of the points lies on the boundary: nothing to remesh it with");
   if (seeds.size() < 4)
-    throw GeometryError("only " + std::to_string(seeds.size()) + " points lie on the boundary (4 or more are needed)");
+    throw GeometryError("only " + std::to_string(seeds.size()) +
+                        " points lie on the boundary (4 or more are needed): the size is about the part's own; give a smaller --size");
   if (!detail::points_span_3d(seeds))
     throw GeometryError("the boundary points are coplanar: they cannot span the boundary of a solid");
 
@@ -426,7 +427,8 @@ RemeshResult remesh_boundary(const RemeshInput& in, const RemeshParams& params) 
   if (!(check.signed_volume > 0)) throw GeometryError("the remeshed boundary encloses no volume");
   const SelfIntersections si = find_self_intersections(res.border);
   if (si.count)
-    throw GeometryError("the remeshed boundary intersects itself (" + std::to_string(si.count) + " triangle pairs)");
+    throw GeometryError("the remeshed boundary intersects itself (" + std::to_string(si.count) +
+                        " triangle pairs): parts of the solid thinner than the size, or closer to each other than it? give a smaller --size");
   return res;
 }
 

@@ -43,7 +43,11 @@ class FileBytes {
 /// Throws InputError naming `name` if it cannot be opened or read.
 inline FileBytes read_file_bytes(const std::filesystem::path& path, const std::string& name) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(name, {}, "is a folder, not a file");
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(st)) throw InputError(name, {}, "is a folder, not a file");
+  // A pipe would block the open (and a device has no size): only files are read.
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw InputError(name, {}, "is not a regular file (a pipe, a device or a socket)");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(name, {}, fmt::format("cannot open file: {}", std::strerror(errno)));
   const auto size = std::filesystem::file_size(path, ec);

@@ -51,6 +51,9 @@ struct MeshCheckParams {
   /// the refinement (which built the boundary), and the bound it must meet.
   struct BoundaryDistance {
     double to_input = 0, from_input = 0, epsilon = 0;
+    /// `epsilon` is not the distance bound but twice the cell size: where the bound itself is
+    /// not enforced, a boundary that far away is still no mesh of that input.
+    bool gross = false;
   };
   std::optional<BoundaryDistance> boundary;
   /// The volume of the solid the mesh stands for, and the relative difference allowed. The
