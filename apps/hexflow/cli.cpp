@@ -52,12 +52,17 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.require_subcommand(1);
   CommonOptions common;
   add_threads_option(app, common);
-  const Streams io{out, err};
+  // -q on every command without a quiet flag of its own: what it reports on stdout is dropped.
+  std::ostream maybe_quiet(out.rdbuf());
+  bool quiet = false;
+  const Streams io{maybe_quiet, err};
   std::map<const CLI::App*, Action> actions;
   auto reg = [&](Action (*add)(CLI::App&, CommonOptions&, Streams)) {
     const std::size_t before = app.get_subcommands({}).size();
     Action a = add(app, common, io);
-    actions[app.get_subcommands({}).at(before)] = std::move(a);
+    CLI::App* sub = app.get_subcommands({}).at(before);
+    if (!sub->get_option_no_throw("--quiet")) sub->add_flag("-q,--quiet", quiet, "Print nothing but errors");
+    actions[sub] = std::move(a);
   };
   reg(add_mesh_command);
   reg(add_info_command);
@@ -104,6 +109,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     err << "hexflow: error: " << one_line(e.what()) << " (see 'hexflow --help')\n";
     return 2;
   }
+  if (quiet) maybe_quiet.rdbuf(nullptr);  // writes then do nothing
 
   try {
     std::unique_ptr<oneapi::tbb::global_control> limit;

@@ -61,7 +61,7 @@ int check(const CheckArgs& a, Streams io) {
                           run.distances->reference_samples, run.distances->spacing, run.max_distance,
                           run.distance_enforced
                               ? std::string()
-                              : fmt::format(" (not enforced: give --tets or --epsilon; above {:.6g}, twice the size, it fails)",
+                              : fmt::format(" (not enforced: give --tets or --epsilon; above {:.6g}, twice the cell size, it fails)",
                                             run.gross_distance));
   if (r.partition) {
     const auto& q = *r.partition;

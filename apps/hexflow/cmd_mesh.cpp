@@ -101,7 +101,7 @@ int mesh(const MeshArgs& a, Streams io) {
   o.dump_dir = a.dump;
   o.force = a.force;
   o.max_memory_bytes = static_cast<std::size_t>(a.max_memory);
-  const bool terminal = &io.out == &std::cout && ::isatty(STDOUT_FILENO);
+  const bool terminal = io.out.rdbuf() == std::cout.rdbuf() && ::isatty(STDOUT_FILENO);
   Progress progress(io.out, terminal, a.quiet, graph::kNumStages);
   o.on_stage = [&](graph::Stage s, double sec) {
     if (sec < 0)

@@ -66,8 +66,9 @@ CheckRun check_mesh_file(const std::filesystem::path& mesh, const CheckOptions& 
     run.distances = kernels::surface_distances(boundary, ref.boundary, run.max_distance);
     run.distance_enforced = options.enforce_distance || run.boundary_of_tets;
     // Not enforced (the fans of warped quads add to the distance), a boundary more than two
-    // cells away still fails: that is another part, or this one moved or scaled.
-    run.gross_distance = 2 * h;
+    // cells away still fails: that is another part, or this one moved or scaled. The cells'
+    // own size counts too: a mesh made coarser than the reference's default is not wrong.
+    run.gross_distance = 2 * std::max(h, average_edge_length(f.mesh));
     p.boundary = kernels::MeshCheckParams::BoundaryDistance{
         run.distances->to_reference, run.distances->from_reference,
         run.distance_enforced ? run.max_distance : std::max(run.max_distance, run.gross_distance), !run.distance_enforced};

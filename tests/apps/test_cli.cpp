@@ -163,6 +163,20 @@ TEST_F(Cli, ErrorsStayOneLineWhateverTheFileName) {
   expect_one_line_error(run({"no\nsuch"}), 2, "no\\nsuch");
 }
 
+// -q on any command: nothing on stdout, the same exit code and output file.
+TEST_F(Cli, QuietOnEveryCommand) {
+  const CliRun gen = run({"gen", "box", "-o", path("q.off"), "-q"});
+  EXPECT_EQ(gen.code, 0) << gen.err;
+  EXPECT_TRUE(gen.out.empty()) << gen.out;
+  EXPECT_TRUE(std::filesystem::exists(path("q.off")));
+  const CliRun rec = run({"recombine", write_grid_mesh(), "-o", path("r.mesh"), "--quiet"});
+  EXPECT_EQ(rec.code, 0) << rec.err;
+  EXPECT_TRUE(rec.out.empty()) << rec.out;
+  const CliRun bad = run({"info", path("missing.off"), "-q"});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_FALSE(bad.err.empty());  // errors still say why
+}
+
 TEST_F(Cli, TetrahedralizeABox) {
   CliRun r = run({"tetrahedralize", write_box_off(), "-o", path("box.mesh"), "--size", "0.25"});
   ASSERT_EQ(r.code, 0) << r.err;

@@ -325,6 +325,20 @@ TEST(IoErrors, StlBinaryNonFinite) {
   expect_input_error(d, "n.stl", b, stl, "byte 150", "non-finite coordinate 'nan' in triangle 1");
 }
 
+// An ASCII STL after a UTF-8 byte order mark reads; a long text file that is not STL is called
+// that, not a binary STL of the wrong size.
+TEST(IoErrors, StlByteOrderMarkAndOtherText) {
+  TempDir d;
+  std::string ascii = "solid x\n";
+  for (int k = 0; k < 3; ++k)
+    ascii += "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+  ascii += "endsolid x\n";
+  test::write_file(d / "bom.stl", "\xEF\xBB\xBF" + ascii);
+  EXPECT_EQ(io::read_stl(d / "bom.stl").tris.size(), 3u);
+  expect_input_error(d, "off.stl", "OFF\n" + std::string(200, '#') + "\n", stl, "byte 0",
+                     "not an STL file: text without a 'solid' header");
+}
+
 TEST(IoErrors, StlAsciiAndShortFiles) {
   TempDir d;
   expect_input_error(d, "e.stl", "", stl, "byte 0", "file is empty");

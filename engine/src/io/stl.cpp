@@ -141,21 +141,27 @@ TriSurface read_stl(const fs::path& path) {
   const detail::FileBytes file_bytes = detail::read_file_bytes(path, name);
   const std::string_view bytes = file_bytes.view();
   if (bytes.empty()) throw InputError(name, FileLocation::byte(0), "file is empty");
+  // An ASCII file may begin with a UTF-8 byte order mark (a binary one is told by its size first).
+  std::string_view text = bytes;
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   if (bytes.size() >= kHeader) {
     const std::uint64_t n = load_le32(bytes.data() + 80);
     if (kHeader + kRecord * n == bytes.size()) return read_binary(bytes, name, static_cast<std::size_t>(n));
     // A NUL byte near the start means binary, even if the header says "solid".
     const bool looks_binary = std::memchr(bytes.data(), '\0', std::min<std::size_t>(bytes.size(), 512)) != nullptr;
-    if (looks_binary || !starts_with_solid(bytes))
+    if (looks_binary)
       throw InputError(name, FileLocation::byte(80),
                        fmt::format("binary STL declares {} triangles ({} bytes) but the file has {} bytes", n,
                                    kHeader + kRecord * n, bytes.size()));
-  } else if (!starts_with_solid(bytes)) {
+    if (!starts_with_solid(text))
+      throw InputError(name, FileLocation::byte(0),
+                       "not an STL file: text without a 'solid' header, and its size is no binary STL's");
+  } else if (!starts_with_solid(text)) {
     throw InputError(name, FileLocation::byte(0),
                      fmt::format("not an STL file: {} bytes is too short for binary STL and there is no 'solid' header",
                                  bytes.size()));
   }
-  return read_ascii(bytes, name);
+  return read_ascii(text, name);
 }
 
 namespace {

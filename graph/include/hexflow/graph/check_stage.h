@@ -33,7 +33,9 @@ struct CheckRun {
   std::optional<double> reference_volume;
   std::optional<kernels::SurfaceDistances> distances;  ///< boundary against the reference's
   double max_distance = 0;                             ///< epsilon x size, when distances are set
-  double gross_distance = 0;  ///< 2 x size: the bound when max_distance is not enforced
+  /// 2 x the larger of the size and the mesh's mean edge: the bound when max_distance is not
+  /// enforced.
+  double gross_distance = 0;
   bool boundary_of_tets = false;  ///< distances of T's border (with --tets), else of the cells' faces
   bool distance_enforced = false;
   double seconds = 0;
