@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <tuple>
 
@@ -190,6 +191,14 @@ PipelineResult run_pipeline(const std::filesystem::path& input, const PipelineOp
           throw ResourceError(input.string() + ": " + std::to_string(out.input.mesh.tets.size()) +
                               " tets need about " + mib(need) + ", above --max-memory " +
                               mib(options.max_memory_bytes) + ": stopped before the heavy stages");
+      }
+      // A size far below the part's (--size 1e-300) would make the refinement's samples and T'
+      // explode: refused here, as tetrahedralize refuses such a target for a surface.
+      if (options.size > 0) {
+        const double tets = total_volume(out.input.mesh) / (std::pow(options.size, 3) / (6 * std::sqrt(2.0)));
+        if (!(tets <= 4e8))
+          throw GeometryError(input.string() + ": a size of " + number(options.size) + " would make about " +
+                              number(tets) + " tets (more than 400 million): choose a larger size");
       }
       run.adjacency = std::move(out.input.adjacency);  // built by the validation
       run.origin = local_origin(out.input.mesh.points);

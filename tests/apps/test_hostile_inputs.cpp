@@ -179,6 +179,15 @@ TEST_F(HostileInputs, CatalogModelsAtAbsurdSizesAreRefusedAtOnce) {
   EXPECT_FALSE(std::filesystem::exists(path("g.mesh")));
 }
 
+// A tet input at a size far below its own: refused before the frame field (it used to reach the
+// refinement, whose sampler gave up without saying why).
+TEST_F(HostileInputs, AbsurdlySmallSizesAreRefusedUpFront) {
+  io::write_medit(path("grid.mesh"), to_hexdom(datasets::make_structured_grid(2, 2, 2)), {});
+  expect_refused(path("grid.mesh"), {"--size", "1e-300"});
+  const test::CliRun r = test::run_hexflow({"mesh", path("grid.mesh"), "-o", path("out.mesh"), "--size", "1e-6"});
+  EXPECT_NE(r.err.find("a size of 1e-06 would make about"), std::string::npos) << r.err;
+}
+
 TEST_F(HostileInputs, MalformedFilesAreRefusedInOneLine) {
   // 2^31+ vertices declared: refused before any allocation of that size.
   expect_refused(write_text("huge.mesh", "MeshVersionFormatted 2\nDimension 3\nVertices\n3000000000\n0 0 0 0\n"));
